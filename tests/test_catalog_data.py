@@ -161,7 +161,7 @@ def test_wrong_number_of_joints_is_refused(tmp_path, monkeypatch, capsys, key, v
     with pytest.raises(SpecError) as err:
         dynsim.load_robot("ur5")
     text = str(err.value)
-    assert text.startswith(f"catalog.yaml: robots.ur5.limits.{key}: expected 6 values")
+    assert text.startswith(f"{path}: robots.ur5.limits.{key}: expected 6 values")
     assert f"got {len(values)}" in text and "\n" not in text
     assert main(["check", "ur5"]) == 2
     stderr = capsys.readouterr().err
@@ -183,7 +183,7 @@ def test_bad_overrides_are_refused(tmp_path, monkeypatch, limits, message):
     monkeypatch.setattr("dynsim.serial.robot.catalog", lambda: read_catalog(path))
     with pytest.raises(SpecError, match=re.escape(message)) as err:
         dynsim.load_robot("ur5")
-    assert str(err.value).startswith("catalog.yaml: robots.ur5.limits")
+    assert str(err.value).startswith(f"{path}: robots.ur5.limits")  # the file it is in
 
 
 @pytest.mark.parametrize(("edit", "message"), [

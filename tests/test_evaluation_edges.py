@@ -16,10 +16,17 @@ import yaml
 from _mechanics import motor_power, potential_energy, raw_motor_data
 
 import dynsim
-from dynsim.evaluation.metrics import evaluate
+from dynsim.evaluation.metrics import evaluate as _evaluate
 from dynsim.spatial import pose_to_matrix
 
 ZERO_G = (0.0, 0.0, 0.0)
+
+
+def evaluate(*args, **kwargs):
+    """The evaluation without the collision check: these tests are about limits, energy and
+    frames (collisions: tests/test_collisions*.py; the UR5's box-shaped part on this task
+    touches its forearm, which would hide what is tested here)."""
+    return _evaluate(*args, collisions=False, **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +92,7 @@ def test_limits_met_exactly_are_feasible(robot_by_name, one_way):
     np.testing.assert_allclose(ev.peak_torque_ratio, 1.0, rtol=1e-12)
     np.testing.assert_allclose(ev.peak_speed_ratio, 1.0, rtol=1e-12)
     assert ev.speed_scale == pytest.approx(1.0, rel=1e-9)
-    assert ev.min_cycle_time_s == pytest.approx(ev.nominal_cycle_time_s, rel=1e-9)
+    assert ev.scaled_cycle_time_s == pytest.approx(ev.nominal_cycle_time_s, rel=1e-9)
 
 
 def test_rms_torque_ratio_is_the_time_average_on_an_uneven_grid(robot_by_name, one_way):

@@ -109,7 +109,7 @@ def test_near_singular_stretches():
 
 
 def test_knot_spacing_does_not_change_a_six_axis_solution(robot_by_name, ur5_motion, smooth_task):
-    from dynsim.motion.plan import follow_path
+    from dynsim.motion.follow import follow_path
 
     path = dynsim.cartesian_path(smooth_task).in_frame(smooth_task.base_for("ur5"))
     dense = follow_path(robot_by_name("ur5"), path.poses, path.t, knot_spacing=0.005)

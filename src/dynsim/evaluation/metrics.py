@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dynsim.errors import UnreachableError
+from dynsim.errors import ConvergenceError, UnreachableError
 from dynsim.evaluation.cycle_time import (
     LIMIT_TOL,
     ScaleBound,
@@ -14,8 +14,10 @@ from dynsim.evaluation.cycle_time import (
     peak_ratios,
     torque_parts,
 )
+from dynsim.evaluation.time_optimal import TimeOptimal, time_optimal
+from dynsim.geometry.collisions import PathClearance, check_motion
 from dynsim.motion.cartesian import cartesian_path
-from dynsim.motion.plan import SINGULAR_THRESHOLD, Motion, plan
+from dynsim.motion.plan import SINGULAR_THRESHOLD, Motion, plans
 from dynsim.rigid import GRAVITY
 from dynsim.serial.robot import Robot
 from dynsim.specs.task import Task
@@ -27,7 +29,8 @@ class Reason:
 
     Attributes:
         kind: ``unreachable``, ``torque``, ``static torque``, ``speed``, ``singularity``,
-            ``payload`` (above the rated payload), ``model disagreement`` (the two dynamics
+            ``payload`` (above the rated payload), ``collision`` (two bodies touch along
+            the path), ``model disagreement`` (the two dynamics
             paths disagree by more than :data:`CROSSCHECK_GATE`),
             ``unknown limits`` (the model has no limit to hold a joint against) or
             ``invalid`` (non-finite torques).
@@ -60,11 +63,19 @@ class Evaluation:
         reasons: why not, each with where it occurs.
         nominal_cycle_time_s: the task's cycle time as specified [s].
         min_cycle_time_s: fastest cycle time within every torque and speed limit [s]
-            (dwells kept), or None if the robot cannot do the task at any speed.
-        scaled_cycle_time_s: the same by uniform scaling of the task's own profile [s]
-            (``speed_scale`` faster or slower).
+            (dwells kept): the time-optimal traversal of the planned joint path, or None if
+            the robot cannot do the task at any speed.
+        cycle_time_method: how ``min_cycle_time_s`` was found: ``"time-optimal"``, or
+            ``"scaled"`` where the time-optimal parameterisation was off or failed (a
+            warning says why), None without a cycle time.
+        scaled_cycle_time_s: the fastest by uniform scaling of the task's own profile [s]
+            (``speed_scale`` faster or slower), never shorter than ``min_cycle_time_s``.
+        binding: the joint and limit that set ``min_cycle_time_s`` (active the longest).
+        scaled_binding: the joint and limit that set ``scaled_cycle_time_s``.
+        time_optimal: the time-optimal motion and its evidence, or None.
+        min_clearance_m: the least distance between checked bodies along the path [m]
+            (< 0: they touch), or None if nothing was checked.
         speed_scale: how much faster than specified it could run (> 1) or must slow (< 1).
-        binding: which joint and limit sets the minimum cycle time, e.g. "shoulder torque".
         peak_torque_ratio, rms_torque_ratio, peak_speed_ratio: per joint, (n,).
         energy_J: ∫ Σ|τ_j q̇_j| dt over the cycle [J] (mechanical work the drives deliver).
         energy_net_J: ∫ Σ τ_j q̇_j dt [J] (net work; the rest is recoverable).
@@ -85,9 +96,11 @@ class Evaluation:
     reasons: tuple[Reason, ...]
     nominal_cycle_time_s: float
     min_cycle_time_s: float | None = None
+    cycle_time_method: str | None = None
     scaled_cycle_time_s: float | None = None
     speed_scale: float | None = None
     binding: str | None = None
+    scaled_binding: str | None = None
     joint_names: tuple[str, ...] = ()
     peak_torque_ratio: np.ndarray | None = None
     rms_torque_ratio: np.ndarray | None = None
@@ -103,6 +116,8 @@ class Evaluation:
     drive_model: str = "rigid body"
     warnings: tuple[str, ...] = ()
     limit_margin: float = 1.0
+    time_optimal: TimeOptimal | None = field(default=None, repr=False)
+    min_clearance_m: float | None = None
 
     def to_dict(self) -> dict:
         """The ranking row: scalars and per-joint lists, JSON-ready (no time series)."""
@@ -119,9 +134,13 @@ class Evaluation:
             "reasons": [r.to_dict() for r in self.reasons],
             "nominal_cycle_time_s": self.nominal_cycle_time_s,
             "min_cycle_time_s": self.min_cycle_time_s,
+            "cycle_time_method": self.cycle_time_method,
             "scaled_cycle_time_s": self.scaled_cycle_time_s,
             "speed_scale": self.speed_scale,
             "binding": self.binding,
+            "scaled_binding": self.scaled_binding,
+            "time_optimal_limit_ratio": (None if self.time_optimal is None
+                                         else self.time_optimal.max_limit_ratio),
             "peak_torque_ratio": scalar(self.peak_torque_ratio),
             "rms_torque_ratio": scalar(self.rms_torque_ratio),
             "peak_speed_ratio": scalar(self.peak_speed_ratio),
@@ -130,6 +149,7 @@ class Evaluation:
             "min_manipulability": self.min_manipulability,
             "min_conditioning": self.min_conditioning,
             "joint_limit_margin": self.joint_limit_margin,
+            "min_clearance_m": self.min_clearance_m,
             "crosscheck_tau_rel_error": self.crosscheck_tau_rel_error,
             "drive_model": self.drive_model,
             "warnings": list(self.warnings),
@@ -154,13 +174,50 @@ CROSSCHECK_GATE = 1e-6
 SPEED_DEPENDENT = ("torque", "speed")
 
 
+#: IK branches (start configurations) tried for a collision-free motion.
+MAX_BRANCHES = 8
+
+
+def planned_motion(robot: Robot, task: Task, base: np.ndarray | None = None,
+                   gravity=GRAVITY, collisions: bool = True
+                   ) -> tuple[Motion, PathClearance | None]:
+    """The motion of ``task`` an engineer would program: collision-free where a branch is.
+
+    The IK branch that starts nearest the seed (:func:`dynsim.motion.plan.plan`) unless it
+    collides; then the next branches, nearest first (up to :data:`MAX_BRANCHES`), and the
+    first collision-free one; if every branch collides, the nearest, with its contacts.
+
+    Returns:
+        (the motion, its collision check or None when ``collisions`` is False).
+
+    Raises:
+        UnreachableError: no branch carries through the path.
+    """
+    candidates = plans(robot, task, base=base, gravity=gravity)
+    first = next(candidates)
+    if not collisions:
+        return first, None
+    check = check_motion(robot, first, task)
+    if check.collision_free:
+        return first, check
+    for _, motion in zip(range(MAX_BRANCHES - 1), candidates, strict=False):
+        other = check_motion(robot, motion, task)
+        if other.collision_free:
+            return motion, other
+    return first, check
+
+
 def evaluate(robot: Robot, task: Task, motor: bool = True, base: np.ndarray | None = None,
-             crosscheck: bool = True, gravity: np.ndarray | tuple = GRAVITY) -> Evaluation:
+             crosscheck: bool = True, gravity: np.ndarray | tuple = GRAVITY,
+             optimal: bool = True, collisions: bool = True) -> Evaluation:
     """Plan ``task`` for ``robot`` and hold the motion against the robot's limits.
 
     Limits are the robot's torque and speed limits times the task's ``limit_margin``, held
     at every evaluation sample (trapezoid corners included); the rated payload is a limit
     too. The cross-check with Pinocchio gates the verdict (:data:`CROSSCHECK_GATE`).
+    The minimum cycle time is the time-optimal traversal of the planned joint path
+    (:func:`~dynsim.evaluation.time_optimal.time_optimal`); the uniformly scaled cycle time
+    of the task's own profile is reported beside it.
 
     Args:
         robot: a :class:`~dynsim.serial.robot.Robot`.
@@ -169,12 +226,18 @@ def evaluate(robot: Robot, task: Task, motor: bool = True, base: np.ndarray | No
         base: robot base pose in the cell (default: the task's, per robot), (4, 4).
         crosscheck: also compute the Pinocchio torques, report the residual and gate on it.
         gravity: gravity in the work-cell frame [m/s²].
+        optimal: also compute the time-optimal cycle time (off: ``min_cycle_time_s`` is the
+            scaled one, for quick screening).
+        collisions: check the path for collisions with the robot itself, its payload and the
+            task's obstacles (:mod:`dynsim.geometry.collisions`), on the IK branch nearest
+            the seed or, where that one collides, the nearest that does not
+            (:func:`planned_motion`).
     """
     use_motor = motor and robot.has_drive_model
     drive = "rigid body + drive (rotor inertia, friction)" if use_motor else "rigid body"
     warnings = _warnings(robot)
     try:
-        motion = plan(robot, task, base=base, gravity=gravity)
+        motion, check = planned_motion(robot, task, base, gravity, collisions)
     except UnreachableError as err:
         message = str(err).removeprefix(f"{robot.name}: ")
         reason = Reason("unreachable", message, err.time, None, err.position_error)
@@ -197,24 +260,40 @@ def evaluate(robot: Robot, task: Task, motor: bool = True, base: np.ndarray | No
     reasons = _model_reasons(robot, tau, residual)
     if not any(r.kind in ("unknown limits", "invalid") for r in reasons):
         reasons += _limit_reasons(motion, names, parts, limit, torque_ratio, speed_ratio, bound,
-                                  use_motor)
+                                  use_motor, task.limit_margin)
         reasons += _payload_reasons(robot, task)
+    clearance = None
+    if check is not None and not any(r.kind == "invalid" for r in reasons):
+        reasons += [Reason(**contact) for contact in check.reasons()]
+        clearance = check.min_clearance_m
     power = np.sum(tau * motion.qd, axis=1)
     lo, hi = robot.lower_limits, robot.upper_limits
     finite = np.isfinite(hi - lo)
     margin = np.minimum(motion.q - lo, hi - motion.q)[:, finite] / (hi - lo)[finite]
-    scaled = (None if any(r.kind in ("unknown limits", "invalid") for r in reasons)
-              else _cycle_time(motion, bound))
+    # a cycle time exists only if no reason holds at every timing (payload, collision, ...)
+    untrusted = any(r.kind not in SPEED_DEPENDENT for r in reasons)
+    scaled = None if untrusted else _cycle_time(motion, bound)
+    scaled_binding = None if bound.joint < 0 else f"{names[bound.joint]} {bound.limit}"
+    best, binding, method = scaled, scaled_binding, None if scaled is None else "scaled"
+    fastest = None
+    if optimal and scaled is not None:
+        fastest, note = _time_optimal(robot, motion, use_motor, task.limit_margin)
+        if note:
+            warnings = (*warnings, note)
+        if fastest is not None:
+            best, binding, method = fastest.cycle_time_s, fastest.binding, "time-optimal"
     return Evaluation(
         robot=robot.name,
         task=task.name,
         feasible=not reasons,
         reasons=tuple(reasons),
         nominal_cycle_time_s=motion.duration,
-        min_cycle_time_s=scaled,
+        min_cycle_time_s=best,
+        cycle_time_method=method,
         scaled_cycle_time_s=scaled,
         speed_scale=bound.speed_scale,
-        binding=None if bound.joint < 0 else f"{names[bound.joint]} {bound.limit}",
+        binding=binding,
+        scaled_binding=scaled_binding,
         joint_names=names,
         peak_torque_ratio=peak_ratios(motion.t, motion.segment, torque_ratio)[0],
         rms_torque_ratio=np.sqrt(_time_average(motion.t, torque_ratio**2)),
@@ -230,7 +309,22 @@ def evaluate(robot: Robot, task: Task, motor: bool = True, base: np.ndarray | No
         drive_model=drive,
         warnings=warnings,
         limit_margin=task.limit_margin,
+        time_optimal=fastest,
+        min_clearance_m=clearance,
     )
+
+
+def _time_optimal(robot: Robot, motion: Motion, motor: bool,
+                  margin: float) -> tuple[TimeOptimal | None, str | None]:
+    """The time-optimal timing and a warning if it could not be had or does not check."""
+    try:
+        fastest = time_optimal(robot, motion, motor, margin)
+    except ConvergenceError as err:
+        return None, f"time-optimal timing not found ({err}); the cycle time is the scaled one"
+    if fastest is not None and not fastest.within_limits():
+        return fastest, (f"the time-optimal timing exceeds a limit by "
+                         f"{fastest.max_limit_ratio - 1:.2g} (relative) at a check sample")
+    return fastest, None
 
 
 def _warnings(robot: Robot) -> tuple[str, ...]:
@@ -246,8 +340,8 @@ def _payload_reasons(robot: Robot, task: Task) -> list[Reason]:
     rated = robot.payload_kg
     if rated is None or task.payload_mass <= rated * (1 + 1e-12):
         return []
-    return [Reason("payload", f"payload {task.payload_mass:.3g} kg exceeds the rated "
-                   f"{rated:.3g} kg", None, None, task.payload_mass / rated)]
+    return [Reason("payload", f"payload {task.payload_mass:g} kg exceeds the rated "
+                   f"{rated:g} kg", None, None, task.payload_mass / rated)]
 
 
 def _cycle_time(motion: Motion, bound: ScaleBound) -> float | None:
@@ -260,7 +354,7 @@ def _cycle_time(motion: Motion, bound: ScaleBound) -> float | None:
 
 
 def _limit_reasons(motion: Motion, names, parts, limits, torque_ratio, speed_ratio, bound,
-                   motor: bool) -> list[Reason]:
+                   motor: bool, margin: float = 1.0) -> list[Reason]:
     """Every joint over a limit (each joint's worst sample), the worst first; singularities."""
     reasons = []
     if bound.limit == "static torque":
@@ -277,9 +371,11 @@ def _limit_reasons(motion: Motion, names, parts, limits, torque_ratio, speed_rat
         peaks, worst = peak_ratios(motion.t, motion.segment, ratio)  # each joint's worst
         for j in np.flatnonzero(peaks > 1.0 + LIMIT_TOL):
             k = worst[j]
+            allowed = "" if margin == 1.0 else f" ({margin:.0%} of it allowed)"
             over.append(Reason(
-                kind, f"{names[j]} needs {peaks[j]:.1%} of its {kind} limit at "
-                f"t = {motion.t[k]:.2f} s", float(motion.t[k]), names[j], float(peaks[j])))
+                kind, f"{names[j]} needs {peaks[j] * margin:.1%} of its {kind} limit"
+                f"{allowed} at t = {motion.t[k]:.2f} s", float(motion.t[k]), names[j],
+                float(peaks[j])))
     reasons += sorted(over, key=lambda r: -r.value)
     for time, value in motion.near_singular(SINGULAR_THRESHOLD):
         reasons.append(Reason(

@@ -6,8 +6,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from dynsim.evaluation.cycle_time import torque_parts
-from dynsim.motion.plan import plan
+from dynsim.evaluation.cycle_time import refine_least, torque_parts
+from dynsim.evaluation.metrics import planned_motion
 from dynsim.rigid import Payload
 from dynsim.serial.robot import Robot
 from dynsim.specs.task import Task
@@ -45,12 +45,13 @@ def max_payload(robot: Robot, task: Task, motor: bool = True) -> PayloadLimit:
     Inverse dynamics is linear in the inertial parameters, so with τ₀ the torques with no
     payload and u the torques per kilogram of payload (same centre of mass, inertia scaled
     with the mass), τ(m) = τ₀ + m u exactly; the bound per sample and joint is
-    ``(τ_max − sign(u) τ₀) / |u|`` and the torque limit is its minimum. Speed limits do not
+    ``(τ_max − sign(u) τ₀) / |u|`` and the torque limit is its minimum (refined between
+    samples as the evaluation's peaks are). Speed limits do not
     depend on the payload and are not part of this bound. The answer is the smaller of that
     and the rated payload. Torque limits are scaled by the task's ``limit_margin``.
     """
     use_motor = motor and robot.has_drive_model
-    motion = plan(robot, task)
+    motion, _ = planned_motion(robot, task)  # the branch the evaluation takes
     per_kg = task.payload_inertia / task.payload_mass if task.payload_mass > 0 else np.zeros(
         (3, 3))
     empty = torque_parts(robot, replace(motion, payload=None), use_motor).at(1.0)
@@ -63,8 +64,14 @@ def max_payload(robot: Robot, task: Task, motor: bool = True) -> PayloadLimit:
     with np.errstate(divide="ignore", invalid="ignore"):
         bound = np.where(np.abs(unit) > 1e-12, (limit - np.sign(unit) * empty) / np.abs(unit),
                          np.inf)
-    k, j = np.unravel_index(np.argmin(bound), bound.shape)
-    torque = float(bound[k, j])
+    torque, j, k = np.inf, 0, 0
+    for joint in range(bound.shape[1]):  # each joint's least bound, refined between samples
+        sample = int(np.argmin(bound[:, joint]))
+        if not np.isfinite(bound[sample, joint]):
+            continue
+        value = refine_least(motion.t, motion.segment, bound[:, joint], sample)
+        if value < torque:
+            torque, j, k = value, joint, sample
     joint, time = ((robot.joint_names[j], float(motion.t[k])) if np.isfinite(torque)
                    else (None, None))
     if rated is not None and rated < torque:

@@ -182,6 +182,7 @@ def cartesian_path(task: Task, time_scale: float = 1.0) -> CartesianPath:
         duration = profile.duration
         spans.append((clock, clock + duration))
         if duration > 0.0:
+            _check_move_time(task, int(ids[j + 1]), duration, clock)
             pieces.append(_motion(drive, profile, j, clock, period, not pieces))
             clock += duration
         times.append(clock)
@@ -216,6 +217,20 @@ def _check_size(task: Task, drives: tuple[Drive, ...], ids: np.ndarray) -> None:
                         f"the path lasts {total:.3g} s: at {step:g} s per sample "
                         f"that is more than {MAX_SAMPLES:,} samples (check the period, the "
                         "accelerations, the dwells and the cycles)")
+
+
+#: Shortest move [s], and shortest relative to the time it starts at: a shorter one cannot
+#: be sampled in floating point (or is a mistyped speed or acceleration).
+MIN_MOVE_S, MIN_MOVE_RELATIVE = 1e-9, 1e-9
+
+
+def _check_move_time(task: Task, waypoint: int, duration: float, start: float) -> None:
+    """Refuse a move too short to sample at its start time (its times would not advance)."""
+    if duration < max(MIN_MOVE_S, MIN_MOVE_RELATIVE * start):
+        raise SpecError(task.source, f"waypoints[{waypoint}]",
+                        f"the move there takes {duration:.3g} s, too short to sample at "
+                        f"t = {start:.6g} s; expected a speed_m_s and accel_m_s2 (and "
+                        "angular limits) that make each move last a measurable time")
 
 
 def _segment_profile(task: Task, drive: Drive) -> Profile:

@@ -7,6 +7,8 @@ the arms that have one and by damped least squares through knots for the others.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 
 from dynsim.errors import UnreachableError
@@ -33,9 +35,24 @@ def follow_path(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
                 knot_spacing: float = KNOT_SPACING_S) -> np.ndarray:
     """Joint vectors (T, n) for flange poses (T, 4, 4) on one continuous IK branch.
 
+    The first joint path of :func:`path_branches`: the branch that starts nearest ``seed``
+    among those that carry through the whole path.
+
+    Raises:
+        UnreachableError: no branch carries through; reports where the last one stopped.
+    """
+    return next(path_branches(robot, poses, t, seed, tol, max_branches, knot_spacing))
+
+
+def path_branches(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
+                  tol: float = 1e-10, max_branches: int = 8,
+                  knot_spacing: float = KNOT_SPACING_S) -> Iterator[np.ndarray]:
+    """Every continuous IK branch (T, n) through flange poses (T, 4, 4), nearest ``seed`` first.
+
     Every IK solution of the first pose (up to ``max_branches``, nearest ``seed`` first)
-    starts a branch, and the first that carries through the whole path is returned. A pose
-    provably out of reach (:func:`screen_reach`) is refused before any solving.
+    starts a branch; those that carry through the whole path are yielded in that order,
+    each computed only when asked for (so a caller that takes the first pays for one). A
+    pose provably out of reach (:func:`screen_reach`) is refused before any solving.
 
     An arm with a closed form (:attr:`~dynsim.serial.robot.Robot.closed_form`) solves every
     branch at every sample at once; a branch is followed by taking at each sample the
@@ -44,24 +61,26 @@ def follow_path(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
 
     Any other arm carries all branches together through knots every :data:`KNOT_SPACING_S`,
     each knot solved from the branch's previous knots (extrapolated), so no branch jumps
-    between samples. The surviving branch nearest the seed is then solved at every sample
-    at once from its knots interpolated; if a sample lands farther than
-    :data:`MAX_KNOT_DEVIATION` from that interpolation (a sign that the knots were too
-    sparse to pin the branch), the path is followed again with knots every
-    :data:`FINE_KNOT_SPACING_S`.
+    between samples. A surviving branch is then solved at every sample at once from its
+    knots interpolated; if a sample lands farther than :data:`MAX_KNOT_DEVIATION` from
+    that interpolation (a sign that the knots were too sparse to pin the branch), the path
+    is followed again with knots every :data:`FINE_KNOT_SPACING_S`.
 
     Raises:
-        UnreachableError: no branch carries through; reports where the last one stopped.
+        UnreachableError: (on the first ``next``) no branch carries through; reports where
+            the last one stopped.
     """
     screen_reach(robot, poses[:1], t[:1])
     starts = start_branches(robot, poses[0], t[0], seed, tol)[:max_branches]
     if len(poses) == 1:  # a path that never moves
-        return starts[:1].copy()
+        yield from (start[None].copy() for start in starts)
+        return
     branches = robot.ik_branches(poses)
     if branches is not None:  # exact and quick: it also finds where an unreachable path ends
-        return _follow_branches(robot, poses, t, starts, branches, tol)
+        yield from _follow_branches(robot, poses, t, starts, branches, tol)
+        return
     screen_reach(robot, poses, t)
-    return _follow_knots(robot, poses, t, starts, tol, knot_spacing)
+    yield from _follow_knots(robot, poses, t, starts, tol, knot_spacing)
 
 
 def start_branches(robot: Robot, pose: np.ndarray, time: float, seed=None,
@@ -81,22 +100,25 @@ def start_branches(robot: Robot, pose: np.ndarray, time: float, seed=None,
 
 
 def _follow_branches(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray,
-                     branches: np.ndarray, tol: float) -> np.ndarray:
-    """The first start whose closed-form branch reaches the end of the path (see follow_path)."""
-    farthest = (0, starts[0])
+                     branches: np.ndarray, tol: float) -> Iterator[np.ndarray]:
+    """Each start's closed-form branch that reaches the end of the path (see path_branches)."""
+    farthest, found = (0, starts[0]), False
     for start in starts:
         q = _continue_branch(branches, start, robot.lower_limits, robot.upper_limits)
         if len(q) == len(poses):
             q, error = _polish(robot, poses, q)
             bad = np.flatnonzero(~ik.converged(error, tol))
             if not len(bad):
-                return q
+                found = True
+                yield q
+                continue
             q = q[:bad[0]]
         if len(q) > farthest[0]:
             farthest = (len(q), q[-1])
-    k, last = farthest
-    res = robot.solve_ik(poses[k:k + 1], last[None], max_iter=100)  # the best attempt there
-    unreachable(robot, t[k], poses[k], res)
+    if not found:
+        k, last = farthest
+        res = robot.solve_ik(poses[k:k + 1], last[None], max_iter=100)  # the best attempt there
+        unreachable(robot, t[k], poses[k], res)
 
 
 def _polish(robot: Robot, poses: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -168,18 +190,18 @@ def _continue_branch(branches: np.ndarray, start: np.ndarray, lower: np.ndarray,
 
 
 def _follow_knots(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray,
-                  tol: float, knot_spacing: float) -> np.ndarray:
-    """Damped least squares through knots for arms without a closed form (see follow_path).
+                  tol: float, knot_spacing: float) -> Iterator[np.ndarray]:
+    """Damped least squares through knots for arms without a closed form (see path_branches).
 
-    First a quick pass for the first start (the branch chosen whenever it carries
-    through): knots every :data:`COARSE_KNOT_SPACING_S` one after the other, then the knots
-    every ``knot_spacing`` and then every sample, each level solved all at once from the
-    level above interpolated. Only if every level converges within
-    :data:`MAX_KNOT_DEVIATION` of its interpolation is that the answer; otherwise every
-    start is carried through knots every ``knot_spacing`` one after the other (and every
-    :data:`FINE_KNOT_SPACING_S` if those look too sparse).
+    First a quick pass for the first start (the branch wanted first): knots every
+    :data:`COARSE_KNOT_SPACING_S` one after the other, then the knots every
+    ``knot_spacing`` and then every sample, each level solved all at once from the level
+    above interpolated. If every level converges within :data:`MAX_KNOT_DEVIATION` of its
+    interpolation, that is the first branch, and the others are carried from the other
+    starts; otherwise every start is carried through knots every ``knot_spacing`` one after
+    the other (and every :data:`FINE_KNOT_SPACING_S` if those look too sparse).
     """
-    if knot_spacing < COARSE_KNOT_SPACING_S:  # the first start: the one chosen if it carries
+    if knot_spacing < COARSE_KNOT_SPACING_S:  # the first start: the one wanted first
         knots, qk, alive, _ = _carry(robot, poses, t, starts[:1], tol, COARSE_KNOT_SPACING_S,
                                      retry=False)
         if alive[0]:
@@ -188,21 +210,40 @@ def _follow_knots(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.nda
             if ok.all():
                 q, ok = _fill(robot, poses, np.arange(len(poses)), fine, q_fine, tol)
                 if ok.all():
-                    return q
+                    yield q
+                    if len(starts) > 1:
+                        yield from _carried(robot, poses, t, starts[1:], tol, knot_spacing,
+                                            quiet=True)
+                    return
+    yield from _carried(robot, poses, t, starts, tol, knot_spacing)
+
+
+def _carried(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray, tol: float,
+             knot_spacing: float, quiet: bool = False) -> Iterator[np.ndarray]:
+    """The starts carried through knots, each surviving branch solved at every sample.
+
+    Raises:
+        UnreachableError: none carries through (unless ``quiet``: a branch was found before).
+    """
     knots, qk, alive, last = _carry(robot, poses, t, starts, tol, knot_spacing)
-    if not alive.any():
-        unreachable(robot, *last)
+    found = False
     for b in np.flatnonzero(alive):
         guesses = _interpolate(len(poses), knots, qk[:, b])
         res = robot.solve_ik(poses, guesses, rest=guesses)
         bad = np.flatnonzero(~res.converged(tol))
         if np.abs(res.q - guesses).max() > MAX_KNOT_DEVIATION and \
                 knot_spacing > FINE_KNOT_SPACING_S:
-            return _follow_knots(robot, poses, t, starts, tol, FINE_KNOT_SPACING_S)
+            again = starts[b:] if found else starts  # every start not yet yielded
+            yield from _carried(robot, poses, t, again, tol, FINE_KNOT_SPACING_S,
+                                quiet or found)
+            return
         if not len(bad):
-            return res.q
-        last = (t[bad[0]], poses[bad[0]], res, bad[0])
-    unreachable(robot, *last)
+            found = True
+            yield res.q
+        else:
+            last = (t[bad[0]], poses[bad[0]], res, bad[0])
+    if not (found or quiet):
+        unreachable(robot, *last)
 
 
 def _grid(t: np.ndarray, spacing: float) -> np.ndarray:

@@ -13,14 +13,15 @@ arm J⁺ = J⁻¹; for a redundant arm q̇ is the minimum-norm rate and q̈ its 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from dynsim.errors import ShapeError
 from dynsim.motion.cartesian import CartesianPath, cartesian_path
-from dynsim.motion.follow import follow_path
-from dynsim.motion.redundant import NULL_SPACE_GAIN, follow_redundant
+from dynsim.motion.follow import path_branches
+from dynsim.motion.redundant import NULL_SPACE_GAIN, redundant_branches
 from dynsim.rigid import GRAVITY, Payload
 from dynsim.serial import ik
 from dynsim.serial.kinematics import ArmState, manipulability
@@ -116,6 +117,8 @@ def plan(robot: Robot, task: Task, base: np.ndarray | None = None, seed: np.ndar
          gravity=GRAVITY) -> Motion:
     """Sample ``task`` for ``robot``: the joint trajectory that moves its flange along the path.
 
+    The first of :func:`plans`: on the IK branch that starts nearest ``seed``.
+
     Args:
         robot: a :class:`~dynsim.serial.robot.Robot`.
         task: a :class:`~dynsim.specs.task.Task`.
@@ -127,20 +130,40 @@ def plan(robot: Robot, task: Task, base: np.ndarray | None = None, seed: np.ndar
         UnreachableError: some sample cannot be reached within the joint limits; the
             message gives the time and the remaining error.
     """
+    return next(plans(robot, task, base, seed, gravity))
+
+
+def plans(robot: Robot, task: Task, base: np.ndarray | None = None,
+          seed: np.ndarray | None = None, gravity=GRAVITY) -> Iterator[Motion]:
+    """The motions of ``task`` on every IK branch that carries through, nearest ``seed`` first.
+
+    Each is computed only when asked for (:func:`~dynsim.motion.follow.path_branches`,
+    :func:`~dynsim.motion.redundant.redundant_branches`); arguments as :func:`plan`.
+
+    Raises:
+        UnreachableError: (on the first ``next``) no branch carries through.
+    """
     base = task.base_for(robot.name) if base is None else np.asarray(base, float)
     path = cartesian_path(task).in_frame(base)
     if robot.dof > 6:  # the self-motion must be the integral of the rates: integrate them
-        q = follow_redundant(robot, path, seed)
+        branches = redundant_branches(robot, path, seed)
     else:
-        q = follow_path(robot, path.poses, path.t, seed)
+        branches = path_branches(robot, path.poses, path.t, seed)
+    payload = (Payload(task.payload_mass, task.payload_com, task.payload_inertia)
+               if task.payload_mass > 0 else None)
+    for q in branches:
+        yield _motion(robot, task, path, base, q, payload, gravity)
+
+
+def _motion(robot: Robot, task: Task, path: CartesianPath, base: np.ndarray, q: np.ndarray,
+            payload: Payload | None, gravity) -> Motion:
+    """The Motion of joint path ``q`` along ``path``: its rates by the chain rule in r."""
     state = robot.state(q)
     jac = state.jacobian
     dq_dr, d2q_dr2 = _path_derivatives(state, q, path)
     qd = dq_dr * path.rd[:, None]  # the chain rule: the joint path is a function of r
     qdd = dq_dr * path.rdd[:, None] + d2q_dr2 * (path.rd**2)[:, None]
     err = ik.pose_error(state.flange, path.poses)
-    payload = (Payload(task.payload_mass, task.payload_com, task.payload_inertia)
-               if task.payload_mass > 0 else None)
     return Motion(robot=robot.name, task=task.name, t=path.t, poses=path.poses, q=q, qd=qd,
                   qdd=qdd, conditioning=_conditioning(jac, robot.characteristic_length),
                   manipulability=manipulability(jac, robot.characteristic_length),

@@ -19,6 +19,7 @@ self-motion alone), all samples at once.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from functools import lru_cache
 
 import numpy as np
@@ -60,13 +61,20 @@ NEWTON_STEPS = 6
 
 def follow_redundant(robot: Robot, path: CartesianPath, seed=None, max_branches: int = 8,
                      tol: float = 1e-10) -> np.ndarray:
-    """Joint path (T, n) of a redundant arm from the first IK solution it can be integrated from.
+    """Joint path (T, n) of a redundant arm: the first of :func:`redundant_branches`."""
+    return next(redundant_branches(robot, path, seed, max_branches, tol))
+
+
+def redundant_branches(robot: Robot, path: CartesianPath, seed=None, max_branches: int = 8,
+                       tol: float = 1e-10) -> Iterator[np.ndarray]:
+    """Joint paths (T, n) of a redundant arm from each IK start it can be integrated from.
 
     The IK solutions of the first pose (up to ``max_branches``, nearest ``seed`` first) are
     tried in turn as the start of :func:`integrate_redundant`, once the path has passed
-    :func:`~dynsim.motion.follow.screen_reach`. A start whose path runs into a joint limit
-    gives way to the next; a path that leaves the workspace ends the search (the self-motion
-    of another start does not bring a pose the arm cannot reach within reach).
+    :func:`~dynsim.motion.follow.screen_reach`; each that carries through is yielded when
+    asked for. A start whose path runs into a joint limit gives way to the next; a path
+    that leaves the workspace ends the search (the self-motion of another start does not
+    bring a pose the arm cannot reach within reach).
 
     Raises:
         UnreachableError: no start carries through; the error of the one that got farthest.
@@ -74,14 +82,18 @@ def follow_redundant(robot: Robot, path: CartesianPath, seed=None, max_branches:
     screen_reach(robot, path.poses[:1], path.t[:1])
     starts = start_branches(robot, path.poses[0], path.t[0], seed, tol)[:max_branches]
     screen_reach(robot, path.poses, path.t)
-    failure = None
+    failure, found = None, False
     for start in starts:
         try:
-            return integrate_redundant(robot, path, start, tol)
+            q = integrate_redundant(robot, path, start, tol)
         except _LimitReached as err:  # another start may keep clear of the limit
             if failure is None or (err.time or 0.0) > (failure.time or 0.0):
                 failure = err
-    raise failure
+            continue
+        found = True
+        yield q
+    if not found:
+        raise failure
 
 
 def integrate_redundant(robot: Robot, path: CartesianPath, start: np.ndarray,

@@ -16,7 +16,7 @@ import numpy as np
 
 from dynsim import fields as f
 from dynsim._io import atomic_write_text, read_yaml
-from dynsim.compile import render_xacro
+from dynsim.compile import check_urdf_output, render_xacro
 from dynsim.errors import SpecError
 
 CONVENTIONS = ("standard", "modified")
@@ -144,6 +144,9 @@ _TOP_OPTIONAL = ("description", "sources", "base", "tool", "rated_payload_kg", "
 _JOINT_REQUIRED = ("type", "a_m", "d_m", "limits", "link")
 _JOINT_OPTIONAL = ("name", "alpha_deg", "alpha_rad", "theta_deg", "theta_rad", "motor", "note")
 _LINK_REQUIRED = ("mass_kg", "com_m", "inertia_kg_m2")
+#: ``collision_radius_m``: radius of the capsules drawn along the row's DH segments (read by
+#: ``dh_arm.urdf.xacro``, which holds the default; 0 draws none).
+_LINK_OPTIONAL = ("collision_radius_m",)
 _LIMITS = {
     "revolute": (("lower_deg", "upper_deg", "velocity_deg_s", "effort_N_m"),
                  ("lower_rad", "upper_rad", "velocity_rad_s")),
@@ -185,6 +188,12 @@ def parse_arm_spec(data: Any, source: str = "<arm spec>", path: Path | None = No
     if not _NAME.fullmatch(str(data["name"])):
         raise SpecError(source, "name", f"expected a plain name (letters, digits, _ . -, not "
                         f"starting with a dot), got {data['name']!r}")
+    tool = f.placement(source, "tool", data.get("tool"))
+    if (all(j.kind == "revolute" and j.a == 0.0 and j.d == 0.0 for j in joints)
+            and not np.any(tool[:3, 3])):
+        raise SpecError(source, "joints", "every a_m and d_m is 0 and the tool has no offset: "
+                        "the arm has no length; expected a non-zero a_m or d_m, or "
+                        "tool.position_m")
     sources = data.get("sources", ())
     if isinstance(sources, str):
         sources = (sources,)
@@ -194,7 +203,7 @@ def parse_arm_spec(data: Any, source: str = "<arm spec>", path: Path | None = No
         convention=convention,
         joints=joints,
         base=f.placement(source, "base", data.get("base")),
-        tool=f.placement(source, "tool", data.get("tool")),
+        tool=tool,
         path=path,
         description=str(data.get("description", "")),
         sources=tuple(str(s) for s in sources),
@@ -251,7 +260,10 @@ def _limits(source: str, at: str, value: Any, kind: str) -> tuple[float, float, 
                             exclusive_minimum=0.0)
         effort = f.number(source, f"{at}.effort_N", data["effort_N"], exclusive_minimum=0.0)
     if not lower < upper:
-        raise SpecError(source, at, f"lower limit must be below upper, got {lower:g} >= {upper:g}")
+        lo, hi = (next(k for k in (f"{end}_deg", f"{end}_rad", f"{end}_m") if k in data)
+                  for end in ("lower", "upper"))
+        raise SpecError(source, at, f"lower limit must be below upper, got {lo} {data[lo]:g} "
+                        f">= {hi} {data[hi]:g}")
     return lower, upper, velocity, effort
 
 
@@ -266,7 +278,9 @@ def _speed(source: str, at: str, data: Any) -> float:
 
 def _link(source: str, at: str, value: Any) -> LinkInertial:
     data = f.mapping(source, at, value)
-    f.check_keys(source, at, data, _LINK_REQUIRED)
+    f.check_keys(source, at, data, _LINK_REQUIRED, _LINK_OPTIONAL)
+    if "collision_radius_m" in data:
+        f.number(source, f"{at}.collision_radius_m", data["collision_radius_m"], minimum=0.0)
     return LinkInertial(
         mass=f.number(source, f"{at}.mass_kg", data["mass_kg"], minimum=0.0),
         com=f.vector(source, f"{at}.com_m", data["com_m"], 3),
@@ -284,8 +298,12 @@ def _motor(source: str, at: str, value: Any) -> MotorData:
     if pos < 0 or neg > 0:
         raise SpecError(source, f"{at}.coulomb_N_m",
                         "expected [Tc for positive speed >= 0, Tc for negative speed <= 0]")
+    gear_ratio = f.number(source, f"{at}.gear_ratio", data.get("gear_ratio", 1.0))
+    if gear_ratio == 0.0:
+        raise SpecError(source, f"{at}.gear_ratio", "must be non-zero (motor speed / joint "
+                        "speed; negative for a reversed drive)")
     return MotorData(
-        gear_ratio=f.number(source, f"{at}.gear_ratio", data.get("gear_ratio", 1.0)),
+        gear_ratio=gear_ratio,
         rotor_inertia=f.number(source, f"{at}.rotor_inertia_kg_m2",
                                data.get("rotor_inertia_kg_m2", 0.0), minimum=0.0),
         viscous=f.number(source, f"{at}.viscous_N_m_s_rad", data.get("viscous_N_m_s_rad", 0.0),
@@ -294,16 +312,24 @@ def _motor(source: str, at: str, value: Any) -> MotorData:
     )
 
 
-def compile_arm(spec_path: str | Path, output: str | Path | None = None) -> Path:
+def compile_arm(spec_path: str | Path, output: str | Path | None = None,
+                force: bool = False) -> Path:
     """Validate an arm spec and compile it to URDF with ``dh_arm.urdf.xacro`` (cached).
 
     Args:
         spec_path: the arm ``.yaml``.
         output: optional path to also write the URDF to (atomically).
+        force: overwrite ``output`` even if it is not a URDF dynsim wrote.
 
     Returns:
         The URDF path (``output`` if given, else the cached file).
+
+    Raises:
+        DynsimError: ``output`` exists and is not an unedited dynsim URDF (without
+            ``force``), or cannot be written.
     """
+    if output is not None:
+        check_urdf_output(output, force)
     spec = load_arm_spec(spec_path)
     cached = render_xacro("dh_arm.urdf.xacro", spec_path, spec.name)
     if output is None:

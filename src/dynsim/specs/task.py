@@ -17,25 +17,42 @@ Schema (units in the key names; ``?`` marks optional keys, with their defaults):
     sample_period_s?: 0.005
     base?: {position_m: [0, 0, 0], rpy_deg: [0, 0, 0]}   # robot base in the cell
     bases?: {<robot name>: {position_m: ..., rpy_deg: ...}}   # per-robot base override
+    placement?:                       # region searched for the best base (offsets from the
+      x_m: [-0.2, 0.2]                # robot's base pose, cell frame; each key optional,
+      y_m: [-0.2, 0.2]                # default [0, 0]: no change)
+      z_m: [0.0, 0.0]
+      yaw_deg|yaw_rad: [-90, 90]      # about the vertical through the base origin
+    placements?: {<robot name>: {x_m: ..., ...} | null}   # per-robot region replacing
+                                      # ``placement`` (null: that robot's base is fixed)
     cycles?: 1
+    obstacles?:                       # fixed bodies of the cell, checked along the path
+      - {name: pallet, box_m: [sx, sy, sz], position_m: [x, y, z], rpy_deg?: [r, p, y]}
+                                      # a box: its edge lengths and its centre's pose
+      - {name: floor, plane_z_m: -0.4}   # the half-space below z (a cell-frame height)
+
+A task file whose waypoints are all the same pose (no motion) is refused. The path
+starts at rest at the first waypoint, so a ``dwell_s`` given on it is refused
+unless later cycles arrive there again; a ``dwell_s`` given on a waypoint equal to the one
+before it (where the tool never arrives) is refused too: no dwell is silently dropped.
+A ``bases`` key must name a candidate robot (checked by :meth:`Task.check_bases`).
 
 Bundled tasks live in ``dynsim/robots/tasks/<name>.yaml``.
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from dynsim._io import read_yaml
-from dynsim.data import TASKS_DIR, available, bundled, is_path
+from dynsim.data import TASKS_DIR, available, locate
 from dynsim.errors import SpecError
 from dynsim.fields import (
     ACCEL_UNITS,
@@ -51,7 +68,7 @@ from dynsim.fields import (
     text,
     vector,
 )
-from dynsim.spatial import Array, pose_to_matrix
+from dynsim.spatial import Array, pose_to_matrix, rotation_error
 
 #: Velocity distributions a task may ask for (implemented in :mod:`dynsim.motion.profiles`).
 PROFILE_KINDS = ("trapezoidal", "quintic")
@@ -60,11 +77,139 @@ DEFAULT_ANGULAR_SPEED = math.radians(180.0)  # [rad/s]
 DEFAULT_ANGULAR_ACCEL = math.radians(720.0)  # [rad/s²]
 DEFAULT_SAMPLE_PERIOD = 0.005  # [s]
 
+#: Poses closer than this in position [m] and in rotation [rad] are the same pose (the
+#: segment between them takes no time, as in :mod:`dynsim.motion.cartesian`).
+SAME_POSE_TOLERANCE = 1e-12
+
 _REQUIRED = ("name", "waypoints", "speed_m_s", "accel_m_s2")
 _OPTIONAL = ("description", "angular_speed_deg_s", "angular_speed_rad_s",
              "angular_accel_deg_s2", "angular_accel_rad_s2", "profile", "dwell_s",
              "payload_kg", "payload_com_m", "payload_inertia_kg_m2", "sample_period_s",
-             "base", "bases", "cycles", "limit_margin")
+             "base", "bases", "cycles", "limit_margin", "obstacles", "placement",
+             "placements")
+
+#: Kinds of obstacle a task may declare: a box, or the half-space below a height.
+OBSTACLE_KINDS = ("box", "halfspace")
+
+
+@dataclass(frozen=True, eq=False)
+class Obstacle:
+    """A fixed body of the work cell.
+
+    Attributes:
+        name: unique name, used in collision reasons.
+        kind: ``"box"`` or ``"halfspace"`` (everything below the height ``pose[2, 3]``).
+        size: box edge lengths [m], (3,); zeros for a half-space.
+        pose: the box centre's pose, or the plane's (identity rotation, origin at the
+            height), in the cell frame, (4, 4).
+    """
+
+    name: str
+    kind: str
+    size: Array
+    pose: Array
+
+    def __post_init__(self) -> None:
+        where = f"obstacles.{self.name}"
+        text("", "obstacles.name", self.name)
+        if self.kind not in OBSTACLE_KINDS:
+            raise SpecError("", where, f"unknown kind {self.kind!r}; available: "
+                            f"{', '.join(OBSTACLE_KINDS)}")
+        size = _frozen(self.size)
+        if size.shape != (3,) or not np.all(np.isfinite(size)) or (
+                self.kind == "box" and not np.all(size > 0)):
+            raise SpecError("", f"{where}.box_m", f"expected 3 finite sizes > 0, got {size}")
+        object.__setattr__(self, "size", size)
+        object.__setattr__(self, "pose", _frozen(spec_pose("", where, self.pose)))
+
+    @property
+    def height(self) -> float:
+        """Height of a half-space's boundary plane in the cell frame [m]."""
+        return float(self.pose[2, 3])
+
+#: Every top-level field a task file may hold.
+TASK_FIELDS = _REQUIRED + _OPTIONAL
+
+#: Keys of a placement region and the unit factor of each to SI ([m] or [rad]).
+_REGION_KEYS = {"x_m": 1.0, "y_m": 1.0, "z_m": 1.0, "yaw_deg": math.pi / 180.0,
+                "yaw_rad": 1.0}
+
+
+@dataclass(frozen=True)
+class PlacementRegion:
+    """Where a robot's base may go: offsets from its base pose, searched for the best one.
+
+    Each attribute is an interval ``(low, high)``; ``low == high`` fixes that coordinate.
+    The base pose at offset ``(dx, dy, dz, ψ)`` is the nominal base translated by
+    ``(dx, dy, dz)`` in the cell frame and turned by ψ about the cell's vertical through
+    its origin (see :meth:`base`).
+
+    Attributes:
+        x, y, z: translation ranges in the cell frame [m].
+        yaw: rotation range about the vertical [rad], at most one turn wide.
+    """
+
+    x: tuple[float, float] = (0.0, 0.0)
+    y: tuple[float, float] = (0.0, 0.0)
+    z: tuple[float, float] = (0.0, 0.0)
+    yaw: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for key in ("x", "y", "z", "yaw"):
+            lo, hi = (float(v) for v in getattr(self, key))
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+                raise SpecError("", f"placement.{key}", f"expected [low, high] with finite "
+                                f"low <= high, got {[lo, hi]}")
+            object.__setattr__(self, key, (lo, hi))
+        if self.yaw[1] - self.yaw[0] > 2 * math.pi + 1e-12:
+            raise SpecError("", "placement.yaw", "the yaw range is wider than one turn")
+
+    @property
+    def low(self) -> Array:
+        """Lower corner ``[x, y, z, yaw]`` [m, m, m, rad], (4,)."""
+        return np.array([self.x[0], self.y[0], self.z[0], self.yaw[0]])
+
+    @property
+    def high(self) -> Array:
+        """Upper corner ``[x, y, z, yaw]`` [m, m, m, rad], (4,)."""
+        return np.array([self.x[1], self.y[1], self.z[1], self.yaw[1]])
+
+    @property
+    def free(self) -> np.ndarray:
+        """True for the coordinates the region lets vary, (4,)."""
+        return self.high > self.low
+
+    def contains(self, offset: np.ndarray, tol: float = 1e-12) -> bool:
+        """Whether the offset ``[dx, dy, dz, ψ]`` (4,) lies in the region."""
+        offset = np.asarray(offset, float)
+        return bool(np.all(offset >= self.low - tol) and np.all(offset <= self.high + tol))
+
+    def base(self, nominal: Array, offset: np.ndarray) -> Array:
+        """Base pose(s) (..., 4, 4) at offset(s) ``[dx, dy, dz, ψ]`` (..., 4) from ``nominal``."""
+        offset = np.asarray(offset, float)
+        c, s = np.cos(offset[..., 3]), np.sin(offset[..., 3])
+        turn = np.zeros(offset.shape[:-1] + (3, 3))
+        turn[..., 0, 0], turn[..., 0, 1], turn[..., 1, 0], turn[..., 1, 1] = c, -s, s, c
+        turn[..., 2, 2] = 1.0
+        out = np.zeros(offset.shape[:-1] + (4, 4))
+        out[..., :3, :3] = turn @ nominal[:3, :3]
+        out[..., :3, 3] = nominal[:3, 3] + offset[..., :3]
+        out[..., 3, 3] = 1.0
+        return out
+
+    def describe(self) -> str:
+        """The region in words, e.g. ``x ∈ [-0.2, 0.2] m, y ∈ [-0.2, 0.2] m, yaw ∈ [-90, 90]°``."""
+        parts = [f"{k} ∈ [{lo:.3g}, {hi:.3g}] m" for k, (lo, hi) in
+                 (("x", self.x), ("y", self.y), ("z", self.z)) if hi > lo]
+        if self.yaw[1] > self.yaw[0]:
+            lo, hi = np.degrees(self.yaw)
+            parts.append(f"yaw ∈ [{lo:.3g}, {hi:.3g}]°")
+        return ", ".join(parts) or "the base pose only"
+
+    def to_dict(self) -> dict:
+        """The region as written in a task file (``x_m``, ``y_m``, ``z_m``, ``yaw_deg``)."""
+        return {"x_m": list(self.x), "y_m": list(self.y), "z_m": list(self.z),
+                "yaw_deg": [math.degrees(v) for v in self.yaw]}
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,8 +232,11 @@ class Task:
         base: default robot base pose in the cell, shape (4, 4).
         bases: per-robot base poses overriding ``base``, name -> (4, 4).
         cycles: how many times the waypoint sequence is run.
+        placement: region searched for the best base pose, or None (the base is fixed).
+        placements: per-robot regions overriding ``placement``, name -> region.
         limit_margin: fraction of every torque and speed limit a robot may use, in (0, 1]
             (0.9: keep 10 % in reserve); both cycle times honour it.
+        obstacles: fixed bodies of the cell the robot and its payload must not touch.
         description: free text.
         source: file the task came from (for error messages), or "".
     """
@@ -109,8 +257,11 @@ class Task:
     bases: Mapping[str, Array] = field(default_factory=dict)
     cycles: int = 1
     limit_margin: float = 1.0
+    obstacles: tuple[Obstacle, ...] = ()
     description: str = ""
     source: str = ""
+    placement: PlacementRegion | None = None
+    placements: Mapping[str, PlacementRegion] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         src = self.source
@@ -145,13 +296,48 @@ class Task:
         bases = {str(k): spec_pose(src, f"bases.{k}", v) for k, v in
                  self.bases.items()}
         object.__setattr__(self, "bases", MappingProxyType(bases))
+        if not all(isinstance(o, Obstacle) for o in self.obstacles):
+            raise SpecError(src, "obstacles", "expected Obstacle values")
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
         if isinstance(self.cycles, bool) or not isinstance(self.cycles, (int, np.integer)) \
                 or self.cycles < 1:
             raise SpecError(src, "cycles", f"expected an integer >= 1, got {self.cycles!r}")
+        regions = {"placement": self.placement} | {f"placements.{k}": v for k, v in
+                                                   self.placements.items()}
+        for where, region in regions.items():
+            if region is not None and not isinstance(region, PlacementRegion):
+                raise SpecError(src, where, f"expected a PlacementRegion, got "
+                                f"{type(region).__name__}")
+        object.__setattr__(self, "placements", MappingProxyType(
+            {str(k): v for k, v in self.placements.items()}))
+
+    def check_bases(self, robots: Iterable[str]) -> None:
+        """Refuse a ``bases`` entry naming none of ``robots`` (it would silently not apply).
+
+        Args:
+            robots: the names a ``bases`` key may take (the candidates and the catalog).
+
+        Raises:
+            SpecError: names the entry, with the closest name ("did you mean").
+        """
+        known = sorted(set(robots))
+        for name in self.bases:
+            if name not in known:
+                close = difflib.get_close_matches(name, known, n=1)
+                hint = f" (did you mean {close[0]}?)" if close else ""
+                raise SpecError(self.source, f"bases.{name}", f"no candidate robot is named "
+                                f"{name!r}{hint}; expected one of {', '.join(known)}")
 
     def base_for(self, robot_name: str) -> Array:
         """Base pose (4, 4) of ``robot_name`` in the cell: its ``bases`` entry or ``base``."""
         return self.bases.get(robot_name, self.base)
+
+    def placement_for(self, robot_name: str) -> PlacementRegion | None:
+        """The region searched for ``robot_name``'s base (None: the base is fixed).
+
+        Its ``placements`` entry, else ``placement``.
+        """
+        return self.placements.get(robot_name, self.placement)
 
 
 def parse_task(data: Any, source: str = "") -> Task:
@@ -171,6 +357,10 @@ def parse_task(data: Any, source: str = "") -> Task:
         pos = vector(source, f"{where}.position_m", wp["position_m"], 3)
         poses.append(pose_to_matrix(pos, angle_vector(source, where, wp, "rpy", 3)))
         dwells.append(number(source, f"{where}.dwell_s", wp.get("dwell_s", dwell), minimum=0.0))
+    if all(same_pose(poses[0], pose) for pose in poses[1:]):
+        raise SpecError(source, "waypoints", f"all {len(poses)} waypoints are the same pose: "
+                        "the task has no motion; expected at least two different poses")
+    _check_dwells(source, raw, poses, data.get("cycles", 1))
     mass = number(source, "payload_kg", data.get("payload_kg", 0.0), minimum=0.0)
     if mass == 0.0:
         for key in ("payload_com_m", "payload_inertia_kg_m2"):
@@ -202,8 +392,64 @@ def parse_task(data: Any, source: str = "") -> Task:
                for k, v in bases.items()},
         cycles=data.get("cycles", 1),
         limit_margin=_margin(source, data.get("limit_margin", 1.0)),
+        obstacles=_obstacles(source, data.get("obstacles", [])),
         source=source,
+        placement=_region(source, "placement", data.get("placement")),
+        placements={str(k): _region(source, f"placements.{k}", v) for k, v in
+                    mapping(source, "placements", data.get("placements", {}) or {}).items()},
     )
+
+
+def _obstacles(source: str, value: Any) -> tuple[Obstacle, ...]:
+    """The ``obstacles`` list: boxes (``box_m`` + pose) and half-spaces (``plane_z_m``)."""
+    if not isinstance(value, list):
+        raise SpecError(source, "obstacles", f"expected a list of obstacles, got {value!r}")
+    out: list[Obstacle] = []
+    for i, item in enumerate(value):
+        at = f"obstacles[{i}]"
+        data = mapping(source, at, item)
+        if ("box_m" in data) == ("plane_z_m" in data):
+            raise SpecError(source, at, "give exactly one of box_m (a box) or plane_z_m "
+                            "(the half-space below a height)")
+        if "box_m" in data:
+            check_keys(source, at, data, ("name", "box_m", "position_m"), ("rpy_deg", "rpy_rad"))
+            size = vector(source, f"{at}.box_m", data["box_m"], 3, exclusive_minimum=0.0)
+            pose = placement(source, at, {k: v for k, v in data.items()
+                                          if k in ("position_m", "rpy_deg", "rpy_rad")})
+            kind = "box"
+        else:
+            check_keys(source, at, data, ("name", "plane_z_m"))
+            size, pose, kind = np.zeros(3), np.eye(4), "halfspace"
+            pose[2, 3] = number(source, f"{at}.plane_z_m", data["plane_z_m"])
+        name = text(source, f"{at}.name", data["name"])
+        if name in [o.name for o in out]:
+            raise SpecError(source, f"{at}.name", f"obstacle names must be unique; {name!r} "
+                            "is given twice")
+        out.append(Obstacle(name, kind, size, pose))
+    return tuple(out)
+
+
+def _region(source: str, where: str, value: Any) -> PlacementRegion | None:
+    """A ``placement:`` mapping (see the module schema) as a region; None if absent."""
+    if value is None:
+        return None
+    data = mapping(source, where, value)
+    check_keys(source, where, data, optional=tuple(_REGION_KEYS))
+    if "yaw_deg" in data and "yaw_rad" in data:
+        raise SpecError(source, f"{where}.yaw_deg", "give one of yaw_deg or yaw_rad, not both")
+    ranges = {}
+    for key, factor in _REGION_KEYS.items():
+        if key not in data:
+            continue
+        lo, hi = vector(source, f"{where}.{key}", data[key], 2) * factor
+        if lo > hi:
+            raise SpecError(source, f"{where}.{key}", f"expected [low, high] with low <= high, "
+                            f"got {data[key]!r}")
+        ranges[key.split("_")[0]] = (lo, hi)
+    try:
+        return PlacementRegion(**ranges)
+    except SpecError as err:
+        raise SpecError(source, f"{where}.{err.field.split('.')[-1]}", err.problem) from err
 
 
 def _margin(source: str, value: Any) -> float:
@@ -221,12 +467,9 @@ def load_task(name_or_path: str | os.PathLike[str]) -> Task:
         UnknownRobotError: ``name_or_path`` is neither a file nor a bundled task name.
         SpecError: the file is malformed; the message names the file and the field.
     """
-    if is_path(name_or_path):
-        path = Path(name_or_path)
-        if not path.is_file():
-            raise SpecError(str(path), "", "no such task file")
-    else:
-        path = bundled(str(name_or_path), TASKS_DIR, "task")
+    path = locate(name_or_path, TASKS_DIR, "task")
+    if not path.is_file():
+        raise SpecError(str(path), "", "no such task file")
     return parse_task(read_yaml(path), source=str(path))
 
 
@@ -237,6 +480,32 @@ def available_tasks() -> list[str]:
 
 def _positive(source: str, field_name: str, value: Any) -> float:
     return number(source, field_name, value, exclusive_minimum=0.0)
+
+
+def same_pose(a: Array, b: Array) -> bool:
+    """Whether two poses (4, 4) are the same within :data:`SAME_POSE_TOLERANCE`."""
+    return bool(np.linalg.norm(a[:3, 3] - b[:3, 3]) <= SAME_POSE_TOLERANCE
+                and rotation_error(a[:3, :3], b[:3, :3]) <= SAME_POSE_TOLERANCE)
+
+
+def _check_dwells(source: str, raw: list, poses: list[Array], cycles: Any) -> None:
+    """Refuse a waypoint's own ``dwell_s`` > 0 where the tool never arrives (it would be lost).
+
+    The path starts at rest at waypoint 0 (arrived at again only by later cycles, after a
+    closing move), and a waypoint equal to the one before is not arrived at either.
+    """
+    for i, item in enumerate(raw):
+        if not isinstance(item.get("dwell_s"), (int, float)) or item["dwell_s"] <= 0:
+            continue
+        where = f"waypoints[{i}].dwell_s"
+        if i == 0 and (cycles == 1 or same_pose(poses[-1], poses[0])):
+            raise SpecError(source, where, "the path starts at rest at the first waypoint and "
+                            "never arrives there again, so this dwell would not happen; put the "
+                            "pause on the last waypoint, or remove it")
+        if i > 0 and same_pose(poses[i - 1], poses[i]):
+            raise SpecError(source, where, f"the same pose as waypoints[{i - 1}], so the tool "
+                            f"never arrives here and this dwell would not happen; put it on "
+                            f"waypoints[{i - 1}]")
 
 
 def _frozen(value: Any) -> Array:
