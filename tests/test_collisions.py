@@ -184,7 +184,7 @@ def test_the_evaluation_takes_a_collision_free_branch_where_the_nearest_collides
     assert contacts and {"upper_arm_link", "table"} <= set(contacts[0].bodies)
     assert check_motion(robot, chosen, task).collision_free
     assert np.abs(chosen.q[0] - nearest.q[0]).max() > 0.5  # another IK solution ...
-    assert np.allclose(robot.forward_kinematics(chosen.q), nearest.poses, atol=1e-9)  # ... of the path
+    assert np.allclose(robot.forward_kinematics(chosen.q), nearest.poses, atol=1e-9)  # same path
     ev = dynsim.evaluate(robot, task, base=task.base_for("ur5"))
     assert ev.feasible and np.array_equal(ev.motion.q, chosen.q)
     blind = dynsim.evaluate(robot, task, base=task.base_for("ur5"), collisions=False)
