@@ -66,7 +66,8 @@ def rnea_loop(robot, samples: int, seed: int = 0):
 
 
 def line(label: str, seconds: float, unit: float, target: str) -> str:
-    return f"{label:58s} {seconds:9.4f} s {seconds / unit:8.2f} units   target {target}"
+    text = f"{label:58s} {seconds:9.4f} s {seconds / unit:8.2f} units"
+    return f"{text}   target {target}" if target else text
 
 
 def main() -> None:
@@ -85,14 +86,20 @@ def main() -> None:
     robots = [dynsim.load_robot(name) for name in catalog()]
     for robot in robots:
         robot.pinocchio  # noqa: B018  (load the models outside the timings)
-    compare(task, robots)
-    t_compare = best_cpu(lambda: compare(task, robots), args.repeat)
+    compare(task, robots, place=False)
+    t_compare = best_cpu(lambda: compare(task, robots, place=False), args.repeat)
     print(line(f"compare, {len(robots)} robots, default task, compute (CPU)", t_compare, unit,
                "<= 0.6 s"))
 
     base = task.base_for("ur5")
     t_eval = best_cpu(lambda: evaluate(ur5, task, base=base), args.repeat)
     print(line("one evaluation, UR5 at its base (CPU)", t_eval, unit, "<= 0.030 s"))
+    for label, options in (("without the time-optimal timing", {"optimal": False}),
+                           ("without the collision check", {"collisions": False}),
+                           ("kinematics and dynamics only",
+                            {"optimal": False, "collisions": False})):
+        t_part = best_cpu(lambda o=options: evaluate(ur5, task, base=base, **o), args.repeat)
+        print(line(f"  the same, {label}", t_part, unit, ""))
 
     for name in ("ur5", "puma560", "panda"):
         robot = ur5 if name == "ur5" else next(r for r in robots if r.name == name)
@@ -109,7 +116,7 @@ def main() -> None:
         print(f"{'':58s} per sample at T = 100,000: {h100 / 10 / h10:.2f} × at 10,000   "
               "target <= 1.2")
 
-    result = compare(task, robots)
+    result = compare(task, robots, place=False)
     with tempfile.TemporaryDirectory() as folder:
         t_plain = best_cpu(lambda: write_report(result, Path(folder) / "a", plots=False), 3)
         t_plots = best_cpu(lambda: write_report(result, Path(folder) / "b", plots=True, workers=1),
@@ -120,18 +127,20 @@ def main() -> None:
 
     if args.no_cli:
         return
-    out = Path(tempfile.mkdtemp()) / "out"
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        [str(Path(dynsim.__file__).resolve().parents[1])] + sys.path))
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "dynsim", "compare", "--out", str(out)], check=True,
-                   env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    wall = time.perf_counter() - start
-    figures = len(list(out.rglob("*.png")))
-    shutil.rmtree(out.parent, ignore_errors=True)
-    print(line(f"dynsim compare, every output ({figures} figures), wall", wall, unit,
-               f"<= 4 s (load average {os.getloadavg()[0]:.1f})"))
-
+    for extra, label, target in (
+            (["--fixed-base"], "fixed bases", "<= 4 s"),
+            ([], "each robot at its best placement (the default)", "<= 15 s without figures")):
+        out = Path(tempfile.mkdtemp()) / "out"
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+            [str(Path(dynsim.__file__).resolve().parents[1])] + sys.path))
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "dynsim", "compare", "--out", str(out), *extra],
+                       check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        wall = time.perf_counter() - start
+        figures = len(list(out.rglob("*.png")))
+        shutil.rmtree(out.parent, ignore_errors=True)
+        print(line(f"dynsim compare, {label}, every output ({figures} figures), wall", wall,
+                   unit, f"{target} (load average {os.getloadavg()[0]:.1f})"))
 
 if __name__ == "__main__":
     main()
