@@ -119,6 +119,7 @@ def test_screen_verdicts_agree_with_full_evaluations(robot_by_name):
     assert good.reachable[0] and good.able[0] and good.error[0] == 0.0
     assert not small.reachable[0] and small.reached[0] < 1 and small.error[0] > 1e-3
     assert np.isinf(small.cycle_time[0]) and list(small.order()) == [0]
+    assert np.isinf(small.least_cycle_time[0])
     ev = evaluate(ur10, task)
     # the speed-bound estimate is of the order of the real minimum cycle time
     assert 0.3 < ev.min_cycle_time_s / good.cycle_time[0] < 3.0
@@ -141,6 +142,10 @@ def test_search_is_never_worse_than_a_brute_force_grid(ur10_search):
             itertools.product(np.linspace(*region.x, 3), np.linspace(*region.y, 3))]
     brute = [evaluate(robot, task, base=region.base(nominal, o)) for o in grid]
     best = min(brute, key=pl.score)
+    # the screen's bound is below every timing of the path: the time-optimal and the scaled
+    least = sc.screen(robot, task, region.base(nominal, np.array(grid))).least_cycle_time
+    for bound, ev in zip(least, brute, strict=True):
+        assert 0 < bound <= ev.min_cycle_time_s <= ev.scaled_cycle_time_s
     assert best.feasible  # the grid has feasible placements (the task's base among them)
     assert found.evaluation.feasible
     assert pl.score(found.evaluation) <= pl.score(best)
@@ -160,8 +165,9 @@ def test_the_reported_placement_reproduces_its_cycle_time(ur10_search):
     assert np.allclose(row["base_position_m"], found.base[:3, 3])
     assert row["placements_evaluated"] == len(found.trials) >= 1
     assert row["placements_screened"] >= len(pl.grid(region))
-    # the chosen placement is one of those evaluated (chosen by the scaled cycle time)
-    assert found.evaluation.min_cycle_time_s in [t.min_cycle_time_s for t in found.trials]
+    # the chosen placement is the best of those evaluated by the headline cycle time
+    assert found.evaluation.min_cycle_time_s == min(t.min_cycle_time_s for t in found.trials
+                                                    if t.verdict == "feasible")
 
 
 def test_an_executor_gives_the_same_placement(ur10_search):

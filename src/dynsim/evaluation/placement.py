@@ -11,14 +11,15 @@ few full evaluations (:func:`dynsim.evaluate`) and some cheap screens
    starting on the IK branch the plan starts on and carried from sample to sample; a
    reached candidate gets the cycle time at which its fastest joint meets its speed
    limit at those samples (an optimistic estimate: the sampled speeds are at most the
-   peaks, and torque limits only lengthen a cycle) and the static torque gravity and the
-   payload ask there;
+   peaks, and torque limits only lengthen a cycle), a lower bound on any timing of its
+   path (the slowest joint's sampled travel at its speed limit), and the static torque
+   gravity and the payload ask there;
 2. **evaluate** fully the best screened candidate, then the next ones while their
-   estimate could beat the best evaluated cycle time (at most
+   lower bound could beat the best evaluated cycle time (at most
    :data:`INITIAL_EVALUATIONS`);
 3. **refine** by a compass (pattern) search from the best one: the neighbours at ± one
-   step along each free coordinate are screened, the best that could beat it by
-   :data:`REFINE_GAIN` evaluated,
+   step along each free coordinate are screened, the most promising whose lower bound
+   could beat it by :data:`REFINE_GAIN` evaluated,
    an improvement taken, else the step halved (down to :data:`MIN_STEP`), within
    :data:`MAX_EVALUATIONS` full evaluations in all.
 
@@ -73,18 +74,16 @@ MIN_STEP = (0.01, math.radians(2.0))
 def score(evaluation: Evaluation) -> tuple[int, float, float]:
     """Sort key of an evaluation, lower is better: (verdict class, value, tie-break).
 
-    Feasible placements by ``scaled_cycle_time_s`` (the cycle time the screen's estimate is
-    optimistic for, so the search can prune on it; the time-optimal cycle time at the chosen
-    placement is what the row reports); then those feasible if retimed, by the same; then
-    those infeasible at any speed, by the worst peak torque ratio; then the
-    unreachable ones, by how far their best IK attempt is off [m] (closest to feasible
-    first).
+    Feasible placements by ``min_cycle_time_s`` (the time-optimal cycle time, the row's
+    headline); then those feasible if retimed, by the same; then those infeasible at any
+    speed, by the worst peak torque ratio; then the unreachable ones, by how far their
+    best IK attempt is off [m] (closest to feasible first).
     """
     row = evaluation.to_dict()
     klass = VERDICTS.index(verdict(row))
     inf = math.inf
     if klass <= 1:
-        return klass, float(evaluation.scaled_cycle_time_s), 0.0
+        return klass, float(evaluation.min_cycle_time_s), 0.0
     if klass == 2:
         peak = row["peak_torque_ratio"]
         return klass, inf if row["min_cycle_time_s"] is None else row["min_cycle_time_s"], \
@@ -202,17 +201,18 @@ def search_placement(robot: Robot, task: Task, region: PlacementRegion | None = 
 def _worth(scr: Screen, incumbent: Evaluation, gain: float = 0.0) -> list[int]:
     """Screened candidates worth a full evaluation against ``incumbent``, most promising first.
 
-    The screen's cycle time is an optimistic estimate (its sampled joint speeds are at most
-    the real peaks, and torque limits only lengthen a cycle), so where the incumbent has
-    a minimum cycle time only candidates estimated below it (by the fraction ``gain``
-    at least) can beat it (by that much); otherwise (the incumbent is infeasible at any
-    speed or unreachable) every reached candidate may.
+    The screen's :attr:`~dynsim.evaluation.screen.Screen.least_cycle_time` is a lower
+    bound on any cycle time of the candidate's path, so where the incumbent has a minimum
+    cycle time only candidates bounded below it (by the fraction ``gain`` at least) can
+    beat it (by that much), the most promising first by the screen's speed-bound estimate;
+    otherwise (the incumbent is infeasible at any speed or unreachable) every reached
+    candidate may.
     """
     order = [int(i) for i in scr.order()]
-    if incumbent.scaled_cycle_time_s is None or score(incumbent)[0] > 1:
+    if incumbent.min_cycle_time_s is None or score(incumbent)[0] > 1:
         return [i for i in order if scr.reachable[i]]
-    bound = incumbent.scaled_cycle_time_s * (1 - max(gain, 1e-9))
-    return [i for i in order if scr.able[i] and scr.cycle_time[i] < bound]
+    bound = incumbent.min_cycle_time_s * (1 - max(gain, 1e-9))
+    return [i for i in order if scr.able[i] and scr.least_cycle_time[i] < bound]
 
 
 def grid(region: PlacementRegion, points: Sequence[int] = SCREEN_GRID) -> np.ndarray:

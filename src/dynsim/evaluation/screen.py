@@ -39,12 +39,17 @@ class Screen:
             a speed limit binds.
         static_ratio: worst |gravity and payload torque| / margined limit at the samples,
             (C,); inf where not all were reached.
+        least_cycle_time: a lower bound [s] on the cycle time of any timing of the joint
+            path, the time-optimal one included: per segment, the slowest joint's travel
+            through the coarse samples (at most its travel along the path) at its
+            (margined) speed limit, dwells kept, (C,); inf where not all were reached.
     """
 
     reached: np.ndarray
     error: np.ndarray
     cycle_time: np.ndarray
     static_ratio: np.ndarray
+    least_cycle_time: np.ndarray
 
     @property
     def reachable(self) -> np.ndarray:
@@ -79,6 +84,7 @@ class CoarsePath:
         rate: ṙ [1/s] of the task's profile at each point, (M,).
         moving_time: time spent moving [s].
         dwell_time: time at rest [s].
+        segments: moving segments (each has the same number of points).
     """
 
     poses: np.ndarray
@@ -86,6 +92,7 @@ class CoarsePath:
     rate: np.ndarray
     moving_time: float
     dwell_time: float
+    segments: int = 0
 
 
 def coarse_path(task: Task) -> CoarsePath:
@@ -110,7 +117,7 @@ def coarse_path(task: Task) -> CoarsePath:
     if not poses:  # a path that never moves: its first pose only
         return CoarsePath(path.poses[:1], np.zeros((1, 6)), np.zeros(1), 0.0, path.duration)
     return CoarsePath(np.concatenate(poses), np.concatenate(tangent), np.concatenate(rate),
-                      moving, path.duration - moving)
+                      moving, path.duration - moving, len(poses))
 
 
 def screen(robot: Robot, task: Task, bases: np.ndarray, branches: int = 4,
@@ -153,14 +160,15 @@ def screen(robot: Robot, task: Task, bases: np.ndarray, branches: int = 4,
                 error[c] = e if error[c] == 0.0 else min(error[c], e)
         alive[rows[~conv]] = False
     error[reached >= 1.0] = 0.0
-    cycle, static = np.full(count, np.inf), np.full(count, np.inf)
+    cycle, static, least = (np.full(count, np.inf) for _ in range(3))
     for c in range(count):
         survivors = np.flatnonzero((owner == c) & alive)
         if len(survivors):
             q = path_q[survivors[0]]
             cycle[c] = _speed_bound_cycle(robot, task, coarse, q, bases[c])
             static[c] = _static_ratio(robot, task, q, bases[c], gravity)
-    return Screen(reached, error, cycle, static)
+            least[c] = _travel_bound_cycle(robot, task, coarse, q)
+    return Screen(reached, error, cycle, static, least)
 
 
 #: Random IK starts :meth:`Robot.ik_solutions` uses by default (and their seed): the screen
@@ -225,6 +233,22 @@ def _speed_bound_cycle(robot: Robot, task: Task, coarse: CoarsePath, q: np.ndarr
                                                          * task.limit_margin)
     worst = float(ratio.max())
     return coarse.moving_time * worst + coarse.dwell_time
+
+
+def _travel_bound_cycle(robot: Robot, task: Task, coarse: CoarsePath, q: np.ndarray) -> float:
+    """A lower bound [s] on the cycle time of any timing of the joint path through ``q``.
+
+    A joint that travels ``L`` [rad | m] at most ``v`` fast needs ``L / v``; the travel
+    between the coarse samples of a segment is at most the travel along it (the triangle
+    inequality), so each segment takes at least its slowest joint's sampled travel at
+    its speed limit.
+    """
+    if not coarse.segments:  # a path that never moves
+        return coarse.dwell_time
+    per = len(coarse.poses) // coarse.segments
+    travel = np.abs(np.diff(q.reshape(coarse.segments, per, -1), axis=1)).sum(axis=1)
+    moving = (travel / (robot.velocity_limits * task.limit_margin)).max(axis=1).sum()
+    return float(moving) + coarse.dwell_time
 
 
 def _static_ratio(robot: Robot, task: Task, q: np.ndarray, base: np.ndarray,
