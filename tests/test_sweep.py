@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 import dynsim
+import dynsim.parallel
 from dynsim.cli import main
 from dynsim.errors import SpecError
 from dynsim.sweep import load_sweep
@@ -143,7 +144,7 @@ def test_bad_sweep_files(tmp_path, capsys, text, field):
 
 
 def test_cli_bad_options(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(sweep_run, "CONNECT_TIMEOUT_S", 0.5)
+    monkeypatch.setattr(dynsim.parallel, "CONNECT_TIMEOUT_S", 0.5)
     path = write(tmp_path, SPEC)
     assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--workers", "-1"]) == 2
     assert "--workers" in capsys.readouterr().err

@@ -15,11 +15,13 @@ types). The result of a map does not depend on where it ran.
 
 from __future__ import annotations
 
+import contextlib
 import os
 from collections.abc import Callable, Iterable
 from typing import Any
 
 from dynsim.errors import DynsimError
+from dynsim.parallel import dask_client
 
 
 class Executor:
@@ -38,7 +40,7 @@ class Executor:
         self.workers = workers
         self.scheduler = scheduler
         self.client = client
-        self._owned: list[Any] = []
+        self._stack: contextlib.ExitStack | None = None
 
     @property
     def serial(self) -> bool:
@@ -48,25 +50,8 @@ class Executor:
     def __enter__(self) -> Executor:
         if self.serial or self.client is not None:
             return self
-        try:
-            from distributed import Client, LocalCluster
-        except ImportError as err:  # pragma: no cover - a dependency
-            raise DynsimError("parallel evaluation needs dask.distributed "
-                              "(pip install distributed), or use workers=1") from err
-        try:
-            if self.scheduler is not None:
-                self.client = Client(self.scheduler, timeout="10s")
-            else:
-                cluster = LocalCluster(n_workers=self.workers or os.cpu_count() or 1,
-                                       threads_per_worker=1, processes=True,
-                                       dashboard_address=None)
-                self._owned.append(cluster)
-                self.client = Client(cluster)
-        except (OSError, TimeoutError, RuntimeError) as err:  # the cluster did not start
-            self.close()
-            where = self.scheduler or "a LocalCluster"
-            raise DynsimError(f"cannot start Dask on {where}: {err}") from err
-        self._owned.insert(0, self.client)
+        self._stack = contextlib.ExitStack()
+        self.client = self._stack.enter_context(dask_client(self.workers, self.scheduler))
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -74,11 +59,9 @@ class Executor:
 
     def close(self) -> None:
         """Close what this executor started (not a client it was given)."""
-        for thing in self._owned:
-            thing.close()
-        if self._owned:
-            self.client = None
-        self._owned.clear()
+        if self._stack is not None:
+            self._stack.close()
+            self._stack, self.client = None, None
 
     def map(self, func: Callable[[Any], Any], items: Iterable[Any]) -> list[Any]:
         """``[func(item) for item in items]``, in order."""
@@ -98,4 +81,4 @@ class Executor:
         if self.scheduler is not None:
             return f"Dask scheduler {self.scheduler}"
         n = self.workers or os.cpu_count() or 1
-        return f"Dask LocalCluster of {n} processes" if self._owned else "a Dask client"
+        return f"Dask LocalCluster of {n} processes" if self._stack else "a Dask client"

@@ -9,26 +9,21 @@ combination the rows are then ranked as ``dynsim compare`` ranks robots.
 from __future__ import annotations
 
 import contextlib
-import logging
 import os
 import sys
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-from dynsim.errors import DynsimError
 from dynsim.evaluation.ranking import rank
+from dynsim.parallel import dask_client
 from dynsim.sweep.output import RESULT_COLUMNS, read_rows, write_folder
 from dynsim.sweep.spec import SweepSpec, row_key, sweep_spec
 from dynsim.sweep.worker import run_row
 
 #: Seconds between two commits of the output folder while a sweep runs.
 COMMIT_EVERY_S = 20.0
-
-#: Seconds to wait for a scheduler to answer.
-CONNECT_TIMEOUT_S = 30.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,7 +172,7 @@ def _executor(workers: int | None, scheduler: str | None, count: int) -> Iterato
     if workers == 0 and scheduler is None:
         yield _in_process
         return
-    with _client(workers, scheduler, count) as client:
+    with dask_client(workers, scheduler, most=count) as client:
         yield lambda spec, jobs, pending: _on_dask(client, spec, jobs, pending)
 
 
@@ -207,24 +202,3 @@ def _on_dask(client, spec: SweepSpec, jobs, pending) -> Iterator[tuple[int, dict
         yield futures[fut], row
 
 
-@contextlib.contextmanager
-def _client(workers: int | None, scheduler: str | None, count: int) -> Iterator[Any]:
-    from dask.distributed import Client, LocalCluster
-
-    if scheduler is not None:
-        try:
-            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
-        except (OSError, TimeoutError) as err:
-            raise DynsimError(f"--scheduler {scheduler}: cannot reach the Dask scheduler "
-                              f"({err})") from err
-        with client:
-            yield client
-        return
-    n = workers if workers is not None else (os.cpu_count() or 1)
-    if n < 1:
-        raise DynsimError(f"workers: expected a number >= 0, got {n}")
-    cluster = LocalCluster(n_workers=min(n, count), threads_per_worker=1, processes=True,
-                           host="127.0.0.1", dashboard_address=":0",
-                           silence_logs=logging.ERROR)
-    with cluster, Client(cluster) as client:
-        yield client
