@@ -28,11 +28,14 @@ MIXED = dict(
                [0.6, 0.0, 0.4]],
     rpys_deg=[[180, 0, 0], [150, 20, 60], [150, 20, 150], [-30, -20, 150], [-30, -20, 150]],
 )
+# a gripper's TCP 0.15 m out and off-axis, turned: the waypoints are its poses
+TOOL = pose_to_matrix([0.04, -0.03, 0.15], np.radians([15, -25, 40]))
 TASKS = {
     "default": load_task("default"),
     "bench_top": load_task("bench_top"),
     "mixed_trapezoidal": make_task(**MIXED, dwell=np.array([0, 0.1, 0, 0.2, 0])),
     "mixed_quintic": make_task(**MIXED, profile="quintic"),
+    "mixed_tool": make_task(**MIXED, dwell=np.array([0, 0.1, 0, 0.2, 0]), tool=TOOL),
 }
 PATHS = {name: cartesian_path(task) for name, task in TASKS.items()}
 # second differences need a finer step for an O(h²) error far below the tolerance
@@ -87,7 +90,7 @@ def test_accel_matches_finite_differences_of_twist(name):
 
 @pytest.mark.parametrize("name", PATHS)
 def test_waypoints_hit_exactly_at_their_times(name):
-    path, task = PATHS[name], TASKS[name]
+    path, task = PATHS[name].tcp(), TASKS[name]
     steps = np.diff(path.t)
     assert path.t[0] == 0.0 and np.all(steps >= 0)
     assert steps.max() <= task.sample_period * (1 + 1e-12)
@@ -109,7 +112,7 @@ def test_waypoints_hit_exactly_at_their_times(name):
 
 @pytest.mark.parametrize("name", PATHS)
 def test_limits_and_shortest_duration(name):
-    path, task = PATHS[name], TASKS[name]
+    path, task = PATHS[name].tcp(), TASKS[name]
     speed = np.linalg.norm(path.twist[:, :3], axis=1)
     omega = np.linalg.norm(path.twist[:, 3:], axis=1)
     assert speed.max() <= task.speed * (1 + 1e-12)
@@ -233,3 +236,56 @@ def test_every_phase_switch_is_sampled_from_both_sides(name):
         assert sides[-1][1] == pytest.approx(-profile.a_max)
     out = np.diff(path.t[path.output])  # the task's own series: its period, no repeats
     assert np.all(out > 0) and out.max() <= task.sample_period * (1 + 1e-12)
+
+
+def _off_line(points, start, end):
+    """Distance [m] of points (T, 3) from the segment start -> end (both (3,))."""
+    d = end - start
+    u = np.clip((points - start) @ d / max(d @ d, 1e-300), 0.0, 1.0)
+    return np.linalg.norm(points - start - u[:, None] * d, axis=1)
+
+
+def test_a_tool_drives_its_tcp_along_the_lines_and_the_profile():
+    path, task = PATHS["mixed_tool"], TASKS["mixed_tool"]
+    plain = PATHS["mixed_trapezoidal"]  # the same waypoints, the flange as the TCP
+    tcp = path.poses @ TOOL
+    assert np.abs(path.poses - plain.poses).max() > 0.1  # the flange is elsewhere ...
+    np.testing.assert_array_equal(path.t, plain.t)  # ... on the same timing
+    np.testing.assert_allclose(tcp, plain.poses, atol=1e-12)  # and the TCP runs that path
+    for k in range(len(path.drives)):
+        on = path.segment == k
+        start, end = task.waypoints[path.waypoint_ids[k:k + 2], :3, 3]
+        assert _off_line(tcp[on, :3, 3], start, end).max() < 1e-12
+    # the TCP profile: its twist and acceleration are those of the plain path
+    back = path.tcp()
+    np.testing.assert_allclose(back.twist, plain.twist, atol=1e-12)
+    np.testing.assert_allclose(back.accel, plain.accel, atol=1e-11)
+    np.testing.assert_array_equal(back.tool, np.eye(4))
+    np.testing.assert_array_equal(path.tool, TOOL)
+
+
+def test_a_tool_path_is_consistent_in_every_frame():
+    path = PATHS["mixed_tool"]
+    for k, drive in enumerate(path.drives):  # each drive gives the flange samples
+        on = (path.segment == k) & ~path.at_rest
+        np.testing.assert_allclose(drive.pose(path.r[on]), path.poses[on], atol=1e-12)
+    first, second = path.path_derivatives()
+    moving = ~path.at_rest
+    np.testing.assert_allclose(first[moving] * path.rd[moving, None], path.twist[moving],
+                               atol=1e-12)
+    np.testing.assert_allclose(first * path.rdd[:, None] + second * (path.rd**2)[:, None],
+                               path.accel, atol=1e-11)
+    base = pose_to_matrix([0.2, -0.1, 0.05], np.radians([5, -10, 60]))
+    local = path.in_frame(base)  # the tool stays in the flange frame
+    np.testing.assert_allclose(local.tcp().poses, inverse(base) @ path.tcp().poses, atol=1e-12)
+    np.testing.assert_allclose(local.drives[1].pose(0.3), inverse(base) @ path.drives[1].pose(0.3),
+                               atol=1e-12)
+
+
+def test_a_zero_tool_gives_exactly_the_plain_path():
+    task = TASKS["mixed_trapezoidal"]
+    zero = cartesian_path(dataclasses.replace(task, tool=pose_to_matrix([0, 0, 0], [0, 0, 0])))
+    plain = PATHS["mixed_trapezoidal"]
+    for name in ("t", "poses", "twist", "accel", "r", "rd", "rdd"):
+        np.testing.assert_array_equal(getattr(zero, name), getattr(plain, name))
+    np.testing.assert_array_equal(zero.path_derivatives()[1], plain.path_derivatives()[1])

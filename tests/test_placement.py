@@ -8,6 +8,7 @@ import math
 import pickle
 import textwrap
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -123,6 +124,28 @@ def test_screen_verdicts_agree_with_full_evaluations(robot_by_name):
     # the speed-bound estimate is of the order of the real minimum cycle time
     assert 0.3 < ev.min_cycle_time_s / good.cycle_time[0] < 3.0
     assert good.static_ratio[0] < ev.peak_torque_ratio.max()  # gravity alone asks less
+
+
+def test_a_tool_decides_what_is_in_reach_for_the_plan_and_the_screen(robot_by_name):
+    """UR5 (reach 0.85 m): a TCP 1.1 m out pointing outward is reached only through a tool
+    that puts the flange 0.4 m back (at 0.7 m); the same tool turned round puts it at 1.5 m."""
+    out = np.radians([0, 90, 0])  # approach axis (TCP z) along the cell's +x
+    far = dynsim.Task(name="far", speed=0.2, accel=1.0, waypoints=np.stack(
+        [pose_to_matrix([1.1, y, 0.2], out) for y in (-0.1, 0.1)]))
+    ur5, base = robot_by_name("ur5"), np.eye(4)[None]
+    long_tool = replace(far, tool=pose_to_matrix([0, 0, 0.4], [0, 0, 0]))
+    reversed_tool = replace(far, tool=pose_to_matrix([0, 0, -0.4], [0, 0, 0]))
+    for task in (far, reversed_tool):
+        assert not sc.screen(ur5, task, base).reachable[0]
+        with pytest.raises(dynsim.UnreachableError):
+            dynsim.plan(ur5, task)
+    assert sc.screen(ur5, long_tool, base).able[0]
+    coarse = sc.coarse_path(long_tool)  # the screen's samples are flange poses ...
+    assert np.allclose(coarse.poses[:, 0, 3], 0.7) and np.allclose(coarse.poses[:, 2, 3], 0.2)
+    tcp = coarse.poses @ long_tool.tool  # ... that put the TCP on the task's line
+    assert np.allclose(tcp[:, 0, 3], 1.1) and np.allclose(tcp[:, :3, :3], far.waypoints[0, :3, :3])
+    m = dynsim.plan(ur5, long_tool)
+    assert np.allclose(np.linalg.norm(m.poses[:, :2, 3], axis=1).max(), np.hypot(0.7, 0.1))
 
 
 # -- the search ----------------------------------------------------------------------------------

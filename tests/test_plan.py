@@ -8,7 +8,7 @@ import pytest
 import dynsim
 from dynsim.errors import UnreachableError
 from dynsim.motion.plan import Motion, plan
-from dynsim.spatial import pose_to_matrix
+from dynsim.spatial import log3, pose_to_matrix
 
 
 @pytest.fixture(scope="module")
@@ -114,3 +114,46 @@ def test_knot_spacing_does_not_change_a_six_axis_solution(robot_by_name, ur5_mot
     path = dynsim.cartesian_path(smooth_task).in_frame(smooth_task.base_for("ur5"))
     dense = follow_path(robot_by_name("ur5"), path.poses, path.t, knot_spacing=0.005)
     np.testing.assert_allclose(dense, ur5_motion.q, atol=1e-9)
+
+
+# a gripper's TCP 0.12 m out and off the flange axis, turned about all three axes
+TOOL = pose_to_matrix([0.03, -0.02, 0.12], np.radians([10, -15, 30]))
+
+
+def _tcp_motion(robot, q, qd, qdd):
+    """The TCP's pose, twist and acceleration by finite differences of FK · tool along
+    q(t + e) = q + e q̇ + e²/2 q̈ (the motion's own Taylor expansion, no Jacobian); the
+    second difference Richardson-extrapolated (the arm turns fast near a singularity)."""
+    def tcp(e):
+        return robot.forward_kinematics(q + e * qd + 0.5 * e**2 * qdd) @ TOOL
+    here, eps = tcp(0.0), 1e-6
+    ahead, behind = tcp(eps), tcp(-eps)
+    v = (ahead[:, :3, 3] - behind[:, :3, 3]) / (2 * eps)
+    w = log3(ahead[:, :3, :3] @ np.swapaxes(behind[:, :3, :3], 1, 2)) / (2 * eps)
+
+    def second(e):
+        return (tcp(e)[:, :3, 3] - 2 * here[:, :3, 3] + tcp(-e)[:, :3, 3]) / e**2
+    return here, np.hstack([v, w]), (4 * second(5e-4) - second(1e-3)) / 3
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_a_tool_moves_the_tcp_on_the_task_path(robot_by_name, smooth_task, name):
+    robot, task = robot_by_name(name), replace(smooth_task, tool=TOOL)
+    m = plan(robot, task)
+    tcp_path = dynsim.cartesian_path(task).in_frame(task.base_for(name)).tcp()
+    plain = dynsim.cartesian_path(smooth_task).in_frame(task.base_for(name))
+    np.testing.assert_allclose(tcp_path.poses, plain.poses, atol=1e-12)  # the task's lines
+    tcp, twist, accel = _tcp_motion(robot, m.q, m.qd, m.qdd)
+    np.testing.assert_allclose(tcp, tcp_path.poses, atol=1e-9)  # FK · tool on the path
+    np.testing.assert_allclose(twist, tcp_path.twist, atol=1e-8)  # q̇ gives the TCP twist
+    scale = np.abs(tcp_path.accel[:, :3]).max()
+    assert np.abs(accel - tcp_path.accel[:, :3]).max() < 1e-7 * scale  # and q̈ its accel.
+    assert np.abs(m.poses @ TOOL - tcp_path.poses).max() < 1e-12  # flange = TCP · tool⁻¹
+
+
+def test_a_zero_tool_plans_exactly_the_plain_motion(robot_by_name, ur5_motion, smooth_task):
+    zero = plan(robot_by_name("ur5"), replace(smooth_task, tool=pose_to_matrix([0, 0, 0],
+                                                                               [0, 0, 0])))
+    for name in ("t", "poses", "q", "qd", "qdd"):
+        np.testing.assert_array_equal(getattr(zero, name), getattr(ur5_motion, name))
+

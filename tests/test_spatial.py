@@ -58,3 +58,43 @@ def test_cross_matches_numpy():
     rng = np.random.default_rng(3)
     a, b = rng.normal(size=(4, 5, 3)), rng.normal(size=(5, 3))
     np.testing.assert_allclose(spatial.cross(a, b), np.cross(a, b), atol=1e-15)
+
+
+def _turning_frame(t):
+    """A frame A(t) = (Rz(a) Rx(b), p) with its twist and acceleration in closed form."""
+    t = np.asarray(t, float)
+    a, ad, add = 1.3 * t + 0.4 * t**2, 1.3 + 0.8 * t, 0.8 * np.ones_like(t)
+    b, bd, bdd = np.sin(2 * t), 2 * np.cos(2 * t), -4 * np.sin(2 * t)
+    p = np.stack([0.3 * t**2, -0.2 * t, 0.1 * t**3], -1)
+    v = np.stack([0.6 * t, -0.2 * np.ones_like(t), 0.3 * t**2], -1)
+    acc = np.stack([0.6 * np.ones_like(t), 0 * t, 0.6 * t], -1)
+    z, x_turned = np.array([0.0, 0, 1]), spatial.rotz(a)[..., :, 0]  # Rz(a) x
+    w = ad[..., None] * z + bd[..., None] * x_turned
+    alpha = add[..., None] * z + bdd[..., None] * x_turned \
+        + (ad * bd)[..., None] * np.cross(z, x_turned)
+    pose = spatial.transform(spatial.rotz(a) @ spatial.rotx(b), p)
+    return pose, np.concatenate([v, w], -1), np.concatenate([acc, alpha], -1)
+
+
+def test_offset_motion_is_the_motion_of_the_carried_frame():
+    """B = A · offset, differentiated numerically, against the rigid-offset formulas."""
+    offset = spatial.pose_to_matrix([0.05, -0.12, 0.3], np.radians([20, -35, 70]))
+    t = np.linspace(-1.0, 1.5, 6)
+    pose, twist, accel = _turning_frame(t)
+    b_pose, b_twist, b_accel = spatial.offset_motion(pose, twist, accel, offset)
+    np.testing.assert_allclose(b_pose, pose @ offset, atol=1e-15)
+    h = 1e-5
+    ahead, behind = (_turning_frame(t + s)[0] @ offset for s in (h, -h))
+    v_fd = (ahead[:, :3, 3] - behind[:, :3, 3]) / (2 * h)
+    w_fd = spatial.log3(ahead[:, :3, :3] @ np.swapaxes(behind[:, :3, :3], 1, 2)) / (2 * h)
+    np.testing.assert_allclose(b_twist, np.concatenate([v_fd, w_fd], -1), atol=1e-8)
+    h = 1e-4
+    p = [(_turning_frame(t + s)[0] @ offset)[:, :3, 3] for s in (h, 0.0, -h)]
+    a_fd = (p[0] - 2 * p[1] + p[2]) / h**2
+    np.testing.assert_allclose(b_accel[:, :3], a_fd, atol=1e-6)
+    np.testing.assert_array_equal(b_accel[:, 3:], accel[:, 3:])  # the frames turn together
+    # without accel, the same pose and twist; the identity offset changes nothing
+    assert spatial.offset_motion(pose, twist, None, offset)[2] is None
+    same = spatial.offset_motion(pose, twist, accel, np.eye(4))
+    for got, want in zip(same, (pose, twist, accel), strict=True):
+        np.testing.assert_array_equal(got, want)

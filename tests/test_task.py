@@ -55,6 +55,7 @@ def test_good_file_defaults_and_conversions(tmp_path):
     assert task.angular_speed == DEFAULT_ANGULAR_SPEED and task.cycles == 1
     assert task.payload_mass == 0 and np.array_equal(task.base, np.eye(4))
     assert task.sample_period == 0.005 and task.profile == "trapezoidal"
+    assert np.array_equal(task.tool, np.eye(4)) and task.describe_tool() == ""
     with pytest.raises(ValueError):
         task.waypoints[0, 0, 0] = 2.0  # read-only
 
@@ -77,6 +78,21 @@ def test_angular_units_bases_and_payload(tmp_path):
     assert task.base_for("puma560")[2, 3] == 0.5
     assert np.allclose(task.base_for("ur10")[:3, 3], [0.1, 0, 0])
     assert task.cycles == 3 and task.payload_com[2] == 0.05
+
+
+def test_tool_is_the_tcp_in_the_flange_frame(tmp_path):
+    text = GOOD + "tool: {position_m: [0.01, 0, 0.2], rpy_deg: [0, 0, 90]}\n"
+    task = load_task(write(tmp_path, text, "tool.yaml"))
+    # yaw 90° (X-Y-Z fixed angles): the TCP's x axis is the flange's y axis
+    np.testing.assert_allclose(task.tool[:3, 0], [0, 1, 0], atol=1e-15)
+    np.testing.assert_allclose(task.tool[:3, 3], [0.01, 0, 0.2])
+    assert task.tool_dict() == {"position_m": [0.01, 0.0, 0.2], "rpy_deg": [0.0, 0.0, 90.0]}
+    assert "[0.01, 0.0, 0.2] m" in task.describe_tool()
+    in_rad = load_task(write(tmp_path, GOOD + "tool: {rpy_rad: [0.1, -0.2, 0.3]}\n", "r.yaml"))
+    assert in_rad.tool_dict()["rpy_deg"] == pytest.approx(np.degrees([0.1, -0.2, 0.3]))
+    assert np.array_equal(in_rad.tool[:3, 3], np.zeros(3))
+    with pytest.raises(SpecError, match="tool"):
+        Task(name="t", waypoints=task.waypoints, speed=1.0, accel=1.0, tool=np.diag([2.0, 1, 1, 1]))
 
 
 def test_unknown_name_lists_bundled_tasks():
@@ -127,6 +143,13 @@ BAD = [
     (GOOD + "base: {position_m: [0, 0, 0], rpy: [0, 0, 0]}\n", "base.rpy"),
     (GOOD + "bases: {ur10: {position_m: [0, 0]}}\n", "bases.ur10.position_m"),
     (GOOD + "bases: [ur10]\n", "bases"),
+    (GOOD + "tool: [0, 0, 0.1]\n", "tool"),
+    (GOOD + "tool: {position_m: [0, 0.1]}\n", "tool.position_m"),
+    (GOOD + "tool: {position_m: [0, 0, .nan]}\n", "tool.position_m[2]"),
+    (GOOD + "tool: {rpy_deg: [0, .inf, 0]}\n", "tool.rpy_deg[1]"),
+    (GOOD + "tool: {rpy_deg: [0, 0, 90, 0]}\n", "tool.rpy_deg"),
+    (GOOD + "tool: {position_m: [0, 0, 0.1], rpy: [0, 0, 0]}\n", "tool.rpy"),
+    (GOOD + "tool: {rpy_deg: [0, 0, 0], rpy_rad: [0, 0, 0]}\n", "tool.rpy"),
     ("- just\n- a list\n", ""),
     (GOOD + "speed_m_s: [unclosed\n", "line"),
     (GOOD + "extra: !!python/object/apply:os.system ['echo unsafe']\n", "line"),

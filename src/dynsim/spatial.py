@@ -116,6 +116,42 @@ def inverse(tf: ArrayLike) -> Array:
     return transform(rt, -(rt @ tf[..., :3, 3, None])[..., 0])
 
 
+def offset_motion(pose: ArrayLike, twist: ArrayLike, accel: ArrayLike | None,
+                  offset: ArrayLike) -> tuple[Array, Array, Array | None]:
+    """Pose, twist and acceleration of a frame B fixed at ``offset`` in a moving frame A.
+
+    B turns with A (same ω and α); its origin sits at ``d = R_A p_offset`` from A's, so
+
+        v_B = v_A + ω × d,        a_B = a_A + α × d + ω × (ω × d)
+
+    (tangential and centripetal terms). Twists ``[v; ω]`` and accelerations ``[a; α]``
+    (a the classical acceleration of the origin) are in the reference frame, as in
+    :class:`~dynsim.motion.cartesian.CartesianPath`. With r in place of time the same
+    formulas map the path derivatives dX/dr, d²X/dr².
+
+    Args:
+        pose: A's pose(s) in the reference frame, (..., 4, 4).
+        twist: A's twist(s) [m/s, rad/s], (..., 6).
+        accel: A's acceleration(s) [m/s², rad/s²], (..., 6), or None.
+        offset: B's pose in A's frame, (4, 4).
+
+    Returns:
+        B's poses ``pose · offset`` (..., 4, 4), twists (..., 6) and accelerations
+        (..., 6) (None if ``accel`` is None).
+    """
+    pose, twist = np.asarray(pose, dtype=float), np.asarray(twist, dtype=float)
+    offset = np.asarray(offset, dtype=float)
+    d = pose[..., :3, :3] @ offset[:3, 3]
+    w = twist[..., 3:]
+    out_twist = np.concatenate([twist[..., :3] + cross(w, d), w], axis=-1)
+    if accel is None:
+        return pose @ offset, out_twist, None
+    accel = np.asarray(accel, dtype=float)
+    alpha = accel[..., 3:]
+    lin = accel[..., :3] + cross(alpha, d) + cross(w, cross(w, d))
+    return pose @ offset, out_twist, np.concatenate([lin, alpha], axis=-1)
+
+
 def is_rigid(tf: ArrayLike, atol: float = 1e-9) -> NDArray[np.bool_]:
     """Whether transform(s) (..., 4, 4) are finite and rigid: ``RᵀR = I``, ``det R = +1``.
 

@@ -71,10 +71,11 @@ class Screen:
 
 @dataclass(frozen=True, eq=False)
 class CoarsePath:
-    """A task's tool path at a few points per moving segment (the screen's samples).
+    """A task's path at a few points per moving segment (the screen's samples).
 
     Attributes:
-        poses: tool poses in the cell frame, (M, 4, 4).
+        poses: flange poses in the cell frame (those that put the task's TCP on its
+            path), (M, 4, 4).
         tangent: ``dX/dr`` [m, rad] of each point's segment at it, cell frame, (M, 6).
         rate: ṙ [1/s] of the task's profile at each point, (M,).
         moving_time: time spent moving [s].

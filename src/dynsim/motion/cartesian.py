@@ -14,12 +14,18 @@ the second (normal) part ``θ φ ṙ²`` appears only when a segment both swings
 
 Velocities and accelerations are analytic (chain rule on the drive's r-derivatives):
 ``V = V_r ṙ``, ``A = V_r r̈ + A_r ṙ²``.
+
+With a task ``tool`` the waypoints are poses of the tool centre point (TCP): the TCP runs
+the straight lines and the profile above, and the path describes the flange that holds it,
+``T_flange = T_tcp · tool⁻¹``, its twist and acceleration by
+:func:`~dynsim.spatial.offset_motion` (:meth:`CartesianPath.with_tool`, the one place
+that converts; :meth:`CartesianPath.tcp` is the TCP's own path).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -27,7 +33,7 @@ from dynsim.errors import ShapeError, SpecError
 from dynsim.fields import rigid_pose
 from dynsim.motion.drive import Drive
 from dynsim.motion.profiles import Profile, profile_from_limits
-from dynsim.spatial import Array, inverse
+from dynsim.spatial import Array, inverse, offset_motion
 from dynsim.specs.task import Task
 
 _ZERO = 1e-12  # segments shorter than this [m] and turning less [rad] take no time
@@ -35,12 +41,14 @@ _ZERO = 1e-12  # segments shorter than this [m] and turning less [rad] take no t
 
 @dataclass(frozen=True, eq=False)
 class CartesianPath:
-    """A task's tool motion sampled in time, in the work-cell frame (or another, see below).
+    """A task's motion sampled in time, in the work-cell frame (or another, see below).
 
-    Twist convention: ``twist = [v; ω]`` with v = dp/dt the velocity of the tool-frame
-    origin and ω the tool's angular velocity (``Ṙ = [ω]x R``), both expressed in the
-    path's reference frame (Pinocchio's LOCAL_WORLD_ALIGNED). ``accel = [a; α]`` with
-    a = d²p/dt² (classical acceleration of the origin, not spatial) and α = dω/dt.
+    The samples describe the flange: the frame that holds the task's TCP at ``tool``
+    (identity: the flange runs the straight lines itself). Twist convention:
+    ``twist = [v; ω]`` with v = dp/dt the velocity of the frame's origin and ω its angular
+    velocity (``Ṙ = [ω]x R``), both expressed in the path's reference frame (Pinocchio's
+    LOCAL_WORLD_ALIGNED). ``accel = [a; α]`` with a = d²p/dt² (classical acceleration of
+    the origin, not spatial) and α = dω/dt.
 
     Samples are uniform within each segment and each dwell, at most
     :data:`MAX_EVALUATION_STEP` apart (the task's ``sample_period`` divided evenly until it
@@ -50,7 +58,7 @@ class CartesianPath:
 
     Attributes:
         t: sample times [s], shape (T,), t[0] = 0.
-        poses: tool poses, shape (T, 4, 4).
+        poses: flange poses, shape (T, 4, 4) (``poses[i] = drives[segment[i]].pose(r[i])``).
         twist: ``[v; ω]`` [m/s, rad/s], shape (T, 6).
         accel: ``[a; α]`` [m/s², rad/s²], shape (T, 6).
         r: drive parameter of each sample within its segment, shape (T,).
@@ -62,8 +70,10 @@ class CartesianPath:
         waypoint_ids: task waypoint index of each visit, shape (K,) (cycles repeat them).
         waypoint_times: arrival time [s] at each visit, shape (K,).
         segment_times: [start, end] [s] of each motion (without its dwell), shape (K-1, 2).
-        drives: the drive of each segment, visit k -> k+1, length K-1.
+        drives: the drive of each segment, visit k -> k+1, length K-1 (each moves the TCP
+            and describes the flange, with the same ``tool``).
         time_scale: factor by which time was stretched from the task's own timing.
+        tool: the TCP's pose in the flange frame, (4, 4) (the task's ``tool``).
     """
 
     t: Array
@@ -81,6 +91,7 @@ class CartesianPath:
     segment_times: Array
     drives: tuple[Drive, ...]
     time_scale: float = 1.0
+    tool: Array = field(default_factory=lambda: np.eye(4))
 
     def __post_init__(self) -> None:
         n = len(self.t)
@@ -97,6 +108,7 @@ class CartesianPath:
             raise ShapeError("CartesianPath: need one more waypoint visit than segments")
         if n == 0 or np.any(np.diff(self.t) < 0):
             raise ShapeError("CartesianPath.t: must be non-empty and non-decreasing")
+        object.__setattr__(self, "tool", rigid_pose("CartesianPath.tool", self.tool))
 
     @property
     def duration(self) -> float:
@@ -147,17 +159,42 @@ class CartesianPath:
         rotate = np.kron(np.eye(2), rt)  # block-diag(Rᵀ, Rᵀ) acting on [v; ω]
         return replace(self, poses=inverse(frame) @ self.poses, twist=self.twist @ rotate.T,
                        accel=self.accel @ rotate.T,
-                       drives=tuple(Drive(inverse(frame) @ d.start, inverse(frame) @ d.end)
-                                    for d in self.drives))
+                       drives=tuple(Drive(inverse(frame) @ d.start, inverse(frame) @ d.end,
+                                          d.tool) for d in self.drives))
+
+    def with_tool(self, tool: Array) -> CartesianPath:
+        """The same motion described by the frame that holds the TCP at ``tool`` instead.
+
+        The TCP is ``F · self.tool`` for the frame F the samples describe; the result
+        describes ``G = F · self.tool · tool⁻¹`` (poses, twists and accelerations by
+        :func:`~dynsim.spatial.offset_motion`, the drives with the new ``tool``): the
+        TCP's path becomes the flange's with the task's tool, and back with the identity.
+
+        Args:
+            tool: pose (4, 4) of the TCP in the new frame.
+        """
+        tool = rigid_pose("tool", tool)
+        if np.array_equal(tool, self.tool):
+            return self
+        offset = self.tool @ inverse(tool)
+        poses, twist, accel = offset_motion(self.poses, self.twist, self.accel, offset)
+        return replace(self, poses=poses, twist=twist, accel=accel, tool=tool,
+                       drives=tuple(Drive(d.start, d.end, tool) for d in self.drives))
+
+    def tcp(self) -> CartesianPath:
+        """The TCP's own path: the straight lines of the task (``with_tool(identity)``)."""
+        return self.with_tool(np.eye(4))
 
 
 def cartesian_path(task: Task, time_scale: float = 1.0) -> CartesianPath:
-    """Sample the tool motion of ``task`` in its work-cell frame.
+    """Sample the motion of ``task`` in its work-cell frame: the flange that moves its TCP.
 
-    The waypoints are visited in order ``task.cycles`` times (a final-to-first segment joins
-    consecutive cycles; it is empty when the list already ends where it starts). The tool
-    rests ``task.dwell[k]`` after arriving at waypoint k (not at the very start). A segment
-    between equal poses takes no time and adds no dwell.
+    The waypoints (TCP poses) are visited in order ``task.cycles`` times (a final-to-first
+    segment joins consecutive cycles; it is empty when the list already ends where it
+    starts), each segment a straight line of the TCP. The tool rests ``task.dwell[k]``
+    after arriving at waypoint k (not at the very start). A segment between equal poses
+    takes no time and adds no dwell. The TCP's path is sampled, then described by the
+    flange (:meth:`CartesianPath.with_tool` with ``task.tool``).
 
     Args:
         task: the job.
@@ -199,7 +236,7 @@ def cartesian_path(task: Task, time_scale: float = 1.0) -> CartesianPath:
         output=cat["output"], waypoint_ids=ids,
         waypoint_times=np.array(times), segment_times=np.array(spans).reshape(-1, 2),
         drives=drives,
-    )
+    ).with_tool(task.tool)
     return path if time_scale == 1.0 else path.time_scaled(time_scale)
 
 

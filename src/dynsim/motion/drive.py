@@ -29,6 +29,10 @@ Special cases (ψ is undefined when ``n1·a2 = o1·a2 = 0``, i.e. ``sinθ = 0``)
 The tool's angular velocity per unit r, ``θ k + φ Ra(r) ẑ`` (in P1's frame), has the
 constant magnitude ``sqrt(θ² + φ²)`` because both terms are orthogonal; that number is
 the path's angular length.
+
+A drive with a ``tool`` moves the tool centre point (TCP) from P1 to P2 as above and
+describes the flange that holds it: ``P1 · D(r) · tool⁻¹``, its twist and acceleration by
+:func:`~dynsim.spatial.offset_motion`.
 """
 
 from __future__ import annotations
@@ -39,7 +43,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dynsim.fields import rigid_pose
-from dynsim.spatial import Array, rot_axis, rotz, transform
+from dynsim.spatial import Array, inverse, offset_motion, rot_axis, rotz, transform
 
 _DEGENERATE = 1e-13  # sinθ below this: approach vectors (anti)parallel, ψ undefined
 
@@ -49,8 +53,11 @@ class Drive:
     """Paul's drive from ``start`` to ``end`` and its parameters (x, y, z, ψ, θ, φ).
 
     Attributes:
-        start: start pose P1 in the reference frame, shape (4, 4).
+        start: start pose P1 in the reference frame, shape (4, 4) (of the TCP, with a tool).
         end: end pose P2 in the reference frame, shape (4, 4).
+        tool: the TCP's pose in the flange frame, shape (4, 4); :meth:`pose`,
+            :meth:`velocity` and :meth:`acceleration` describe the flange. Identity (the
+            default): the flange is the frame that runs the straight line.
         x: translation along n1 [m] (the move expressed in P1's frame).
         y: translation along o1 [m].
         z: translation along a1 [m].
@@ -61,17 +68,23 @@ class Drive:
 
     start: Array
     end: Array
+    tool: Array = field(default_factory=lambda: np.eye(4))
     x: float = field(init=False)
     y: float = field(init=False)
     z: float = field(init=False)
     psi: float = field(init=False)
     theta: float = field(init=False)
     phi: float = field(init=False)
+    _flange: Array | None = field(init=False, repr=False, compare=False)  # tool⁻¹, or None
 
     def __post_init__(self) -> None:
         p1, p2 = rigid_pose("start_pose", self.start), rigid_pose("end_pose", self.end)
         object.__setattr__(self, "start", p1)
         object.__setattr__(self, "end", p2)
+        tool = rigid_pose("tool", self.tool)
+        object.__setattr__(self, "tool", tool)
+        object.__setattr__(self, "_flange", None if np.array_equal(tool, np.eye(4))
+                           else inverse(tool))
         r1, r2 = p1[:3, :3], p2[:3, :3]
         d = r1.T @ r2  # d[i, j] = (n1, o1, a1)[i] · (n2, o2, a2)[j]
         x, y, z = r1.T @ (p2[:3, 3] - p1[:3, 3])
@@ -116,34 +129,45 @@ class Drive:
         return transform(rot, r[..., None] * np.array([self.x, self.y, self.z]))
 
     def pose(self, r: ArrayLike) -> Array:
-        """Pose ``P1 · D(r)`` in the reference frame; shape (4, 4) or r.shape + (4, 4).
+        """Pose ``P1 · D(r)`` (· tool⁻¹) in the reference frame; shape (4, 4) or r.shape + (4, 4).
 
         Args:
             r: path parameter(s); 0 gives ``start``, 1 gives ``end`` (values outside
-                [0, 1] extrapolate along the same motion).
+                [0, 1] extrapolate along the same motion), with a tool the flange there.
         """
-        return self.start @ self.relative(r)
+        tcp = self.start @ self.relative(r)
+        return tcp if self._flange is None else tcp @ self._flange
 
     def velocity(self, r: ArrayLike) -> Array:
         """Derivative of the pose w.r.t. r as a twist ``[dp/dr; ω_r]``; shape r.shape + (6,).
 
-        ``dp/dr = p2 − p1`` [m] is the tool-origin velocity per unit r, ``ω_r`` [rad] the
-        angular velocity per unit r, both in the reference frame (``dR/dr = [ω_r]x R``).
+        For the TCP ``dp/dr = p2 − p1`` [m] is the origin's velocity per unit r, ``ω_r``
+        [rad] the angular velocity per unit r, both in the reference frame
+        (``dR/dr = [ω_r]x R``); with a tool, the flange's.
         """
-        r = np.asarray(r, dtype=float)
-        w_swing, w_twist = self._angular_terms(r)
-        lin = np.broadcast_to(self.end[:3, 3] - self.start[:3, 3], r.shape + (3,))
-        return np.concatenate([lin, w_swing + w_twist], axis=-1)
+        return self._derivatives(r, second=False)[0]
 
     def acceleration(self, r: ArrayLike) -> Array:
         """Second derivative w.r.t. r: ``[d²p/dr²; dω_r/dr]``; shape r.shape + (6,).
 
-        ``d²p/dr² = 0`` (straight line) and ``dω_r/dr = (θ R1 k) × ω_r`` [rad]: the swing
-        turns the approach vector about which the twist φ acts.
+        For the TCP ``d²p/dr² = 0`` (straight line) and ``dω_r/dr = (θ R1 k) × ω_r``
+        [rad]: the swing turns the approach vector about which the twist φ acts; with a
+        tool, the flange's (its origin swings about the TCP's).
         """
+        return self._derivatives(r, second=True)[1]
+
+    def _derivatives(self, r: ArrayLike, second: bool) -> tuple[Array, Array | None]:
+        """dX/dr and (if ``second``) d²X/dr² of the flange, each r.shape + (6,)."""
         r = np.asarray(r, dtype=float)
         w_swing, w_twist = self._angular_terms(r)
-        return np.concatenate([np.zeros(r.shape + (3,)), np.cross(w_swing, w_twist)], axis=-1)
+        lin = np.broadcast_to(self.end[:3, 3] - self.start[:3, 3], r.shape + (3,))
+        first = np.concatenate([lin, w_swing + w_twist], axis=-1)
+        d2 = (np.concatenate([np.zeros(r.shape + (3,)), np.cross(w_swing, w_twist)], axis=-1)
+              if second else None)
+        if self._flange is None:
+            return first, d2
+        _, first, d2 = offset_motion(self.start @ self.relative(r), first, d2, self._flange)
+        return first, d2
 
     def _angular_terms(self, r: Array) -> tuple[Array, Array]:
         """Swing ``θ R1 k`` and twist ``φ R1 Ra(r) ẑ`` parts of ω_r, each r.shape + (3,)."""

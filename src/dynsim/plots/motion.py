@@ -11,12 +11,14 @@ from dynsim.plots._figure import Figure
 def segment_profile(path, segment: int, title: str | None = None) -> Figure:
     """Distance, speed and acceleration along segment ``segment`` of a CartesianPath vs time.
 
-    For a segment that moves the tool origin, s is the distance along the straight line
-    [m] (s = L r, ṡ and s̈ the projections of the tool's velocity and acceleration on it);
+    For a segment that moves the tool centre point (TCP), s is the distance along the
+    straight line [m] (s = L r, ṡ and s̈ the projections of the TCP's velocity and
+    acceleration on it);
     for a pure reorientation, the angle turned [deg] (Θ r) and its rates.
     """
     if not 0 <= segment < len(path.drives):
         raise DynsimError(f"segment must be in [0, {len(path.drives) - 1}], got {segment}")
+    path = path.tcp()  # the straight line the task's profile runs along
     drive = path.drives[segment]
     on = (path.segment == segment) & ~path.at_rest
     t = path.t[on] - path.t[on][0]

@@ -4,15 +4,17 @@ Schema (units in the key names; ``?`` marks optional keys, with their defaults):
 
     name: pick-and-place
     description?: ""
-    waypoints:                        # >= 2 tool poses in the work-cell frame, visited in order
+    waypoints:                        # >= 2 poses in the work-cell frame, visited in order:
       - {position_m: [x, y, z], rpy_deg|rpy_rad: [r, p, y], dwell_s?: <task dwell_s>}
+                                      # flange poses, or TCP poses when ``tool`` is given
+    tool?: {position_m: [0, 0, 0], rpy_deg: [0, 0, 0]}   # the TCP in the flange frame
     speed_m_s: 0.5                    # cruise speed of the tool origin along each segment
     accel_m_s2: 2.0
     angular_speed_deg_s|_rad_s?: 180  # cruise limit on the tool's angular speed
     angular_accel_deg_s2|_rad_s2?: 720
     profile?: trapezoidal             # or quintic
     dwell_s?: 0                       # pause after arriving at each waypoint
-    payload_kg?: 0                    # with payload_com_m? [0, 0, 0] in the tool frame and
+    payload_kg?: 0                    # with payload_com_m? [0, 0, 0] in the flange frame and
     payload_inertia_kg_m2?: {ixx: 0, ixy: 0, ixz: 0, iyy: 0, iyz: 0, izz: 0}   # about the COM
     sample_period_s?: 0.005
     base?: {position_m: [0, 0, 0], rpy_deg: [0, 0, 0]}   # robot base in the cell
@@ -35,6 +37,11 @@ starts at rest at the first waypoint, so a ``dwell_s`` given on it is refused
 unless later cycles arrive there again; a ``dwell_s`` given on a waypoint equal to the one
 before it (where the tool never arrives) is refused too: no dwell is silently dropped.
 A ``bases`` key must name a candidate robot (checked by :meth:`Task.check_bases`).
+
+With a ``tool`` every candidate drives the TCP (the point ``tool`` in its flange frame)
+along the straight lines between the waypoints; its flange goes to ``T_tcp · tool⁻¹``
+(:mod:`dynsim.motion.cartesian`). The tool has no mass of its own and no collision body:
+add its mass to the payload (``payload_com_m`` and the inertia are in the flange frame).
 
 Bundled tasks live in ``dynsim/robots/tasks/<name>.yaml``.
 """
@@ -68,7 +75,7 @@ from dynsim.fields import (
     text,
     vector,
 )
-from dynsim.spatial import Array, pose_to_matrix, rotation_error
+from dynsim.spatial import Array, matrix_to_rpy, pose_to_matrix, rotation_error
 
 #: Velocity distributions a task may ask for (implemented in :mod:`dynsim.motion.profiles`).
 PROFILE_KINDS = ("trapezoidal", "quintic")
@@ -86,7 +93,7 @@ _OPTIONAL = ("description", "angular_speed_deg_s", "angular_speed_rad_s",
              "angular_accel_deg_s2", "angular_accel_rad_s2", "profile", "dwell_s",
              "payload_kg", "payload_com_m", "payload_inertia_kg_m2", "sample_period_s",
              "base", "bases", "cycles", "limit_margin", "obstacles", "placement",
-             "placements")
+             "placements", "tool")
 
 #: Kinds of obstacle a task may declare: a box, or the half-space below a height.
 OBSTACLE_KINDS = ("box", "halfspace")
@@ -218,16 +225,17 @@ class Task:
 
     Attributes:
         name: task name.
-        waypoints: tool poses in the cell frame, shape (K, 4, 4), K >= 2.
-        speed: cruise speed of the tool origin [m/s].
-        accel: acceleration limit of the tool origin [m/s²].
+        waypoints: TCP poses in the cell frame, shape (K, 4, 4), K >= 2 (flange poses when
+            ``tool`` is the identity).
+        speed: cruise speed of the TCP [m/s].
+        accel: acceleration limit of the TCP [m/s²].
         angular_speed: cruise limit on the tool's angular speed [rad/s].
         angular_accel: limit on the tool's angular acceleration along the path [rad/s²].
         profile: velocity distribution, one of ``PROFILE_KINDS``.
         dwell: pause after arriving at each waypoint [s], shape (K,) (none at the start).
-        payload_mass: payload [kg] carried by the tool.
-        payload_com: payload centre of mass in the tool frame [m], shape (3,).
-        payload_inertia: payload inertia about its COM in the tool frame [kg·m²], (3, 3).
+        payload_mass: payload [kg] carried at the flange (the tool's own mass included).
+        payload_com: payload centre of mass in the flange frame [m], shape (3,).
+        payload_inertia: payload inertia about its COM, flange axes [kg·m²], (3, 3).
         sample_period: longest time step of the sampled path [s].
         base: default robot base pose in the cell, shape (4, 4).
         bases: per-robot base poses overriding ``base``, name -> (4, 4).
@@ -239,6 +247,8 @@ class Task:
         obstacles: fixed bodies of the cell the robot and its payload must not touch.
         description: free text.
         source: file the task came from (for error messages), or "".
+        tool: pose of the tool centre point (TCP) in the flange frame, (4, 4); identity:
+            the waypoints are flange poses.
     """
 
     name: str
@@ -262,6 +272,7 @@ class Task:
     source: str = ""
     placement: PlacementRegion | None = None
     placements: Mapping[str, PlacementRegion] = field(default_factory=dict)
+    tool: Array = field(default_factory=lambda: np.eye(4))
 
     def __post_init__(self) -> None:
         src = self.source
@@ -293,6 +304,7 @@ class Task:
         object.__setattr__(self, "payload_com", com)
         object.__setattr__(self, "payload_inertia", tensor)
         object.__setattr__(self, "base", spec_pose(src, "base", self.base))
+        object.__setattr__(self, "tool", spec_pose(src, "tool", self.tool))
         bases = {str(k): spec_pose(src, f"bases.{k}", v) for k, v in
                  self.bases.items()}
         object.__setattr__(self, "bases", MappingProxyType(bases))
@@ -310,6 +322,20 @@ class Task:
                                 f"{type(region).__name__}")
         object.__setattr__(self, "placements", MappingProxyType(
             {str(k): v for k, v in self.placements.items()}))
+
+    def tool_dict(self) -> dict[str, list[float]]:
+        """The tool as a task file writes it: ``{position_m: [x, y, z], rpy_deg: [r, p, y]}``."""
+        rpy = np.degrees(matrix_to_rpy(self.tool[:3, :3]))
+        return {"position_m": [round(float(v), 12) for v in self.tool[:3, 3]],
+                "rpy_deg": [round(float(v), 9) + 0.0 for v in rpy]}
+
+    def describe_tool(self) -> str:
+        """The tool in words for reports, or "" when the waypoints are flange poses."""
+        if np.array_equal(self.tool, np.eye(4)):
+            return ""
+        tool = self.tool_dict()
+        return (f"Tool: TCP at {tool['position_m']} m, rpy {tool['rpy_deg']}° in the flange "
+                "frame; the waypoints are TCP poses.")
 
     def check_bases(self, robots: Iterable[str]) -> None:
         """Refuse a ``bases`` entry naming none of ``robots`` (it would silently not apply).
@@ -397,6 +423,7 @@ def parse_task(data: Any, source: str = "") -> Task:
         placement=_region(source, "placement", data.get("placement")),
         placements={str(k): _region(source, f"placements.{k}", v) for k, v in
                     mapping(source, "placements", data.get("placements", {}) or {}).items()},
+        tool=placement(source, "tool", data.get("tool")),
     )
 
 
