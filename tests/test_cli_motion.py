@@ -173,3 +173,29 @@ def test_rigid_flag_drops_the_drive(tmp_path, expected):
 def test_the_3d_page_is_written(name, runs):
     page = (runs[name][1] / "animation.html").read_text(encoding="utf-8")
     assert f"<title>{name} on palletising</title>" in page and "new MeshCat.Viewer" in page
+
+
+GRIPPER = """\
+name: gripper
+waypoints:
+  - {position_m: [0.45, -0.15, 0.05], rpy_deg: [180, 0, 0]}
+  - {position_m: [0.45, 0.15, 0.05], rpy_deg: [180, 0, 90], dwell_s: 0.2}
+speed_m_s: 0.5
+accel_m_s2: 2.0
+tool: {position_m: [0.02, 0, 0.25], rpy_deg: [0, 0, 30]}
+"""
+
+
+def test_motion_with_a_tool_drives_the_tcp(tmp_path, robot_by_name):
+    task_file = tmp_path / "gripper.yaml"
+    task_file.write_text(GRIPPER, encoding="utf-8")
+    folder = tmp_path / "out"
+    assert main(["motion", "ur5", str(task_file), "--out", str(folder), "--no-plots"]) == 0
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    assert summary["tool"] == {"position_m": [0.02, 0.0, 0.25], "rpy_deg": [0.0, 0.0, 30.0]}
+    header, data = _read_csv(folder / "motion.csv")
+    robot, task = robot_by_name("ur5"), load_task(task_file)
+    q = data[:, 1:1 + robot.dof]
+    tcp = robot.forward_kinematics(q) @ task.tool  # the written joints put the TCP ...
+    np.testing.assert_allclose(tcp[[0, -1]], task.waypoints, atol=1e-9)  # ... at the waypoints
+    assert np.abs(tcp[:, 0, 3] - 0.45).max() < 1e-9 and np.abs(tcp[:, 2, 3] - 0.05).max() < 1e-9

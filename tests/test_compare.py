@@ -3,6 +3,7 @@
 import csv
 import json
 import os
+import textwrap
 
 import pytest
 
@@ -243,3 +244,24 @@ def test_comparison_chart_draws_the_ranking_rows(result):
         assert limits == ([1.0] if ratio else [])  # the drive limit on the ratio panels
     assert [t.get_text() for t in fig.axes[0].get_yticklabels()] == [
         r["name"] for r in result.rows]
+
+
+def test_a_tool_is_shown_where_the_task_is(tmp_path, capsys):
+    task = tmp_path / "gripper.yaml"
+    task.write_text(textwrap.dedent("""\
+        name: gripper
+        waypoints:
+          - {position_m: [0.45, -0.15, 0.05], rpy_deg: [180, 0, 0]}
+          - {position_m: [0.45, 0.15, 0.05], rpy_deg: [180, 0, 90]}
+        speed_m_s: 0.5
+        accel_m_s2: 2.0
+        tool: {position_m: [0.02, 0, 0.25], rpy_deg: [0, 0, 30]}
+        """))
+    out = tmp_path / "o"
+    assert main(["compare", str(task), "--robots", "ur5", "--no-plots", "--out", str(out)]) == 0
+    line = "Tool: TCP at [0.02, 0.0, 0.25] m, rpy [0.0, 0.0, 30.0]° in the flange frame"
+    assert line in capsys.readouterr().out
+    assert line in (out / "report.md").read_text(encoding="utf-8")
+    assert line in (out / "report.html").read_text(encoding="utf-8")
+    tool = json.loads((out / "ranking.json").read_text())["tool"]
+    assert tool == {"position_m": [0.02, 0.0, 0.25], "rpy_deg": [0.0, 0.0, 30.0]}

@@ -77,10 +77,13 @@ def _compare(args: argparse.Namespace) -> int:
                        progress=lambda msg: print(f"  {msg}", file=sys.stderr, flush=True),
                        extra_figures=maps)
     if args.json:
-        print_json({"task": task.name, "criterion": result.criterion, "robots": result.rows})
+        print_json({"task": task.name, "tool": task.tool_dict(), "criterion": result.criterion,
+                    "robots": result.rows})
     else:
         print(f"task {task.name!r}, criterion {result.criterion}, "
               f"{len(result.rows)} robots, {time.perf_counter() - start:.1f} s")
+        if task.describe_tool():
+            print(task.describe_tool())
         placed = any(r["placement_region"] for r in result.rows)
         print_table(
             ["rank", "robot", "verdict", "min cycle [s]", "binding", "peak τ ratio",

@@ -62,17 +62,18 @@ def _motion(args: argparse.Namespace) -> int:
     tau, reference = torques[args.backend], torques[other]
     summary = motion_summary(robot, motion, tau, reference, backend=args.backend, motor=motor)
     summary["robot_source"], summary["task_source"] = str(args.robot), str(args.task)
+    summary["tool"] = task.tool_dict()
     with atomic_directory(args.out) as tmp:
         (tmp / "motion.csv").write_text(motion_csv(robot, motion, tau), encoding="utf-8")
         (tmp / "summary.json").write_text(to_json(summary), encoding="utf-8")
         if not args.no_plots:
-            _plots(tmp, robot, motion, tau, reference, args.backend, other)
+            _plots(tmp, robot, motion, task, tau, reference, args.backend, other)
             write_animation(robot, motion, task, tmp / "animation.html")
     _print_summary(summary, Path(args.out))
     return 0
 
 
-def _plots(folder: Path, robot, motion, tau, reference, label: str, other: str) -> None:
+def _plots(folder: Path, robot, motion, task, tau, reference, label: str, other: str) -> None:
     from dynsim import plots
 
     names, slide = robot.joint_names, robot.prismatic
@@ -89,7 +90,8 @@ def _plots(folder: Path, robot, motion, tau, reference, label: str, other: str) 
         "torque_speed": plots.torque_speed(motion.qd, tau, names, slide, robot.velocity_limits,
                                            robot.effort_limits,
                                            title=f"{head}: torque vs speed"),
-        "stick_figure": plots.stick_figure(robot, motion.q, tool_path=motion.poses[:, :3, 3],
+        "stick_figure": plots.stick_figure(robot, motion.q,
+                                           tool_path=(motion.poses @ task.tool)[:, :3, 3],
                                            t=motion.t, title=f"{head}: arm and tool path"),
     }
     for name, fig in figures.items():

@@ -86,8 +86,8 @@ def write_report(comparison, out: str | Path, plots: bool = True,
 
     task = comparison.task
     with atomic_directory(out) as tmp:
-        payload = {"task": task.name, "criterion": comparison.criterion,
-                   "robots": comparison.rows}
+        payload = {"task": task.name, "tool": task.tool_dict(),
+                   "criterion": comparison.criterion, "robots": comparison.rows}
         (tmp / "ranking.json").write_text(to_json(payload), encoding="utf-8")
         (tmp / "ranking.csv").write_text(_ranking_csv(comparison.rows), encoding="utf-8")
         figures: dict[str, list[str]] = {}
@@ -144,7 +144,8 @@ def _report_html(comparison, figures: dict[str, list[str]], plots: bool, folder:
                 else "No candidate can do this task as specified.")
     legend = [" ".join(item.split()) for item in COLUMNS.split("\n- ")]
     return report_page(f"dynsim comparison: {task.name}",
-                       [task.description, f"Criterion: {comparison.criterion}. {headline}"],
+                       [p for p in (task.description, task.describe_tool(),
+                                    f"Criterion: {comparison.criterion}. {headline}") if p],
                        TABLE_HEAD, _table_cells(comparison.rows),
                        [(caption, (folder / f).read_bytes()) for caption, f in pngs],
                        [(f"{name} doing the task", f"robots/{name}/animation.html")
@@ -240,7 +241,8 @@ def _report_md(comparison, figures: dict[str, list[str]], plots: bool) -> str:
                f"{best.min_cycle_time_s:.2f} s against {best.nominal_cycle_time_s:.2f} s "
                "specified)." if best else "**No candidate can do this task as specified.**")
     parts = [f"# dynsim comparison: {task.name}\n", f"{task.description}\n" if
-             task.description else "", f"Criterion: {comparison.criterion}. {headline}\n",
+             task.description else "", f"{task.describe_tool()}\n" if task.describe_tool()
+             else "", f"Criterion: {comparison.criterion}. {headline}\n",
              markdown_table(comparison.rows), COLUMNS, _unreachable_md(comparison.rows),
              _reasons_md(comparison.rows)]
     if plots:

@@ -2,9 +2,9 @@
 
 The scene is meshcat's (the three.js viewer Pinocchio's MeshcatVisualizer drives): the
 robot's visual meshes, read with yourdfpy and trimesh (a DH arm's visuals are its
-collision capsules), the task's obstacles, the payload, the flange path and the
-waypoints, a red ball where each contact is deepest, and one animation clip with play,
-pause, reset and a time slider. meshcat's
+collision capsules), the task's obstacles, the payload, the path of the TCP (the
+flange's, without a task tool) and the waypoints, a red ball where each contact is
+deepest, and one animation clip with play, pause, reset and a time slider. meshcat's
 drawing commands are recorded without its server (the page is what
 ``meshcat.Visualizer().static_html()`` would give, with the viewer's JavaScript and every
 mesh embedded), so the page opens in a browser with no network and no server.
@@ -200,7 +200,7 @@ def _mesh_colour(mesh: trimesh.Trimesh) -> int:
 
 
 def _draw_cell(vis, motion: Motion, task: Task) -> None:
-    """Obstacles, the flange path and the waypoints, in the cell frame."""
+    """Obstacles, the TCP's path and the waypoints (TCP poses), in the cell frame."""
     for obstacle in task.obstacles:
         node = vis["obstacles"][obstacle.name]
         if obstacle.kind == "box":
@@ -214,7 +214,7 @@ def _draw_cell(vis, motion: Motion, task: Task) -> None:
             node.set_object(mg.Box([2 * PLANE_HALF_WIDTH, 2 * PLANE_HALF_WIDTH, 0.01]),
                             mg.MeshPhongMaterial(color=COLOURS["halfspace"], opacity=0.6))
             node.set_transform(pose)
-    path = (motion.base @ motion.poses)[:, :3, 3]
+    path = (motion.base @ motion.poses @ task.tool)[:, :3, 3]
     vis["path"].set_object(mg.Line(mg.PointsGeometry(path.T.astype(np.float32)),
                                    mg.LineBasicMaterial(color=COLOURS["path"])))
     for i, pose in enumerate(task.waypoints):
