@@ -1,4 +1,5 @@
-"""Every YAML example in docs/ loads, and is valid for its schema (arm, platform, catalog)."""
+"""Every YAML example in docs/ loads, and is valid for its schema (arm, platform, catalog,
+task, ranking weights)."""
 
 from __future__ import annotations
 
@@ -16,15 +17,17 @@ EXAMPLES = [(md.name, k, block) for md in sorted(DOCS.glob("*.md"))
 
 
 def test_the_docs_have_examples():
-    assert {name for name, _, _ in EXAMPLES} >= {"arm_spec.md", "platform_spec.md"}
+    assert {name for name, _, _ in EXAMPLES} >= {"arm_spec.md", "platform_spec.md", "task.md"}
 
 
 @pytest.mark.parametrize(("doc", "index", "text"), EXAMPLES,
                          ids=[f"{d}[{k}]" for d, k, _ in EXAMPLES])
 def test_yaml_example_loads(doc, index, text, tmp_path, monkeypatch):
     from dynsim.catalog import CATALOG_ENV, catalog, read_catalog
+    from dynsim.evaluation.ranking import load_weights
     from dynsim.specs.arm import parse_arm_spec
     from dynsim.specs.platform import parse_platform
+    from dynsim.specs.task import load_task
 
     data = load_yaml_text(text)
     if "convention" in data:
@@ -44,5 +47,13 @@ def test_yaml_example_loads(doc, index, text, tmp_path, monkeypatch):
         if not set(data["robots"]) & set(catalog()):  # a user catalog: it joins the bundled
             monkeypatch.setenv(CATALOG_ENV, str(tmp_path / "catalog.yaml"))
             assert set(data["robots"]) <= set(catalog())
+    elif "waypoints" in data:  # through the loader, from a file as a user writes it
+        (tmp_path / "task.yaml").write_text(text)
+        task = load_task(tmp_path / "task.yaml")
+        assert len(task.waypoints) == len(data["waypoints"])
+        task.check_bases(catalog())
+    elif "weights" in data:
+        (tmp_path / "weights.yaml").write_text(text)
+        assert load_weights(tmp_path / "weights.yaml") == data["weights"]
     else:
         pytest.fail(f"{doc}: YAML example {index} is of no known schema")

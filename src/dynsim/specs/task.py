@@ -43,7 +43,8 @@ along the straight lines between the waypoints; its flange goes to ``T_tcp · to
 (:mod:`dynsim.motion.cartesian`). The tool has no mass of its own and no collision body:
 add its mass to the payload (``payload_com_m`` and the inertia are in the flange frame).
 
-Bundled tasks live in ``dynsim/robots/tasks/<name>.yaml``.
+Bundled tasks live in ``dynsim/robots/tasks/<name>.yaml``; ``docs/task.md`` describes every
+field for users.
 """
 
 from __future__ import annotations
