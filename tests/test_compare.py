@@ -265,3 +265,36 @@ def test_a_tool_is_shown_where_the_task_is(tmp_path, capsys):
     assert line in (out / "report.html").read_text(encoding="utf-8")
     tool = json.loads((out / "ranking.json").read_text())["tool"]
     assert tool == {"position_m": [0.02, 0.0, 0.25], "rpy_deg": [0.0, 0.0, 30.0]}
+
+
+def test_robots_side_by_side_give_the_same_rows(result, monkeypatch):
+    import dynsim.parallel
+
+    forks = []
+    real = dynsim.parallel.ProcessPoolExecutor
+    monkeypatch.setattr(dynsim.parallel, "ProcessPoolExecutor",
+                        lambda *a, **k: forks.append(a) or real(*a, **k))
+    again = compare("default", FEW.split(","), place=False, workers=2)
+    assert forks == [(2,)]  # it did run in two forked processes
+    assert json.dumps(again.rows, sort_keys=True) == json.dumps(result.rows, sort_keys=True)
+
+
+def test_an_error_in_a_worker_arrives_whole(tmp_path):
+    from dynsim.errors import SpecError
+
+    path = tmp_path / "fixed.yaml"
+    path.write_text(textwrap.dedent("""\
+        name: fixed
+        waypoints:
+          - {position_m: [0.4, -0.2, 0.3], rpy_deg: [180, 0, 0]}
+          - {position_m: [0.4, 0.2, 0.3], rpy_deg: [180, 0, 90]}
+        speed_m_s: 0.5
+        accel_m_s2: 2.0
+        """))
+    messages = []
+    for workers in (1, 2):
+        with pytest.raises(SpecError) as err:
+            compare(str(path), ["ur10", "ur5"], place=True, workers=workers)
+        messages.append((str(err.value), err.value.field))
+    assert messages[0] == messages[1] and messages[0][1] == "placement"
+    assert str(path) in messages[0][0] and "no placement region" in messages[0][0]

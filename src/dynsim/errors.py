@@ -7,8 +7,21 @@ class DynsimError(Exception):
     """Base of every error the library raises on purpose.
 
     The message is one line that names the file (where there is one), the field and
-    what was expected, so the CLI can print it as it is.
+    what was expected, so the CLI can print it as it is. Every dynsim error pickles with
+    its message and attributes (whatever its constructor takes), so one raised in a
+    worker process arrives whole.
     """
+
+    def __reduce__(self):
+        return _restore, (type(self), self.args, dict(self.__dict__))
+
+
+def _restore(cls: type, args: tuple, state: dict) -> DynsimError:
+    """A dynsim error rebuilt from its pickle, without calling its constructor again."""
+    error = cls.__new__(cls)
+    error.args = args
+    error.__dict__.update(state)
+    return error
 
 
 class SpecError(DynsimError, ValueError):

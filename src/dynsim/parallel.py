@@ -1,16 +1,24 @@
-"""The one way dynsim starts Dask: a client on a running scheduler, or on a LocalCluster.
+"""Parallel work: Dask for many independent jobs, forked processes for the main job's robots.
 
-Used by ``dynsim sweep`` (:mod:`dynsim.sweep.run`) and by ``platform compare`` and
+:func:`dask_client` is the one way dynsim starts Dask (a client on a running scheduler, or
+on a LocalCluster): ``dynsim sweep`` (:mod:`dynsim.sweep.run`), ``platform compare`` and
 ``platform design`` (:class:`dynsim.platforms.executor.Executor`); the placement search
 takes any executor with ``submit`` (a :class:`distributed.Client` qualifies).
+
+:func:`fork_map` shares a few jobs on objects already loaded here (the robots of one
+``compare``, its figures and 3-D pages) among forked processes on the idle cores: no
+cluster to start, nothing to pickle but the results.
 """
 
 from __future__ import annotations
 
 import contextlib
 import logging
+import multiprocessing
 import os
-from collections.abc import Iterator
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from dynsim.errors import DynsimError
@@ -59,3 +67,54 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         raise DynsimError(f"cannot start a Dask LocalCluster of {n} processes: {err}") from err
     with cluster, Client(cluster) as client:
         yield client
+
+
+def idle_cores() -> int:
+    """Cores not busy with other work: the core count less the load average of others."""
+    cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # no load average on this system
+        return cores
+    return max(1, min(cores, round(cores - load + 1.0)))  # + 1: this process is in the load
+
+
+def fork_map(func: Callable[[Any], Any], items: Sequence[Any],
+             workers: int | None = None) -> Iterator[Any]:
+    """``func(item)`` for each item, in order, in forked processes where cores are idle.
+
+    For work on objects already loaded in this process (robots, their Pinocchio models,
+    matplotlib): a forked worker inherits them, so nothing but the item's index and the
+    result travels (results must pickle). On Linux with two or more workers the items are
+    shared among ``workers`` forked processes (default: :func:`idle_cores`, at most one
+    per item) and results arrive in order as they are ready; otherwise, or with one
+    worker, they are computed here one after the other. The results are the same either
+    way. A failure in a worker is raised here.
+
+    Args:
+        func: the function (any callable: it is not pickled).
+        items: its arguments.
+        workers: processes to use.
+    """
+    items = list(items)
+    count = min(len(items), idle_cores() if workers is None else workers)
+    if count < 2 or "fork" not in multiprocessing.get_all_start_methods() \
+            or not sys.platform.startswith("linux"):
+        yield from (func(item) for item in items)
+        return
+    global _FORKED
+    _FORKED = (func, items)
+    try:
+        with ProcessPoolExecutor(count, mp_context=multiprocessing.get_context("fork")) as pool:
+            yield from pool.map(_call_forked, range(len(items)))
+    finally:
+        _FORKED = None
+
+
+#: What the forked workers of :func:`fork_map` call: (func, items), inherited by the fork.
+_FORKED: tuple[Callable[[Any], Any], list[Any]] | None = None
+
+
+def _call_forked(index: int) -> Any:
+    func, items = _FORKED
+    return func(items[index])

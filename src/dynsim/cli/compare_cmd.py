@@ -38,6 +38,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "region (robots/<name>/placement_map.png; one full evaluation per cell)")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--json", action="store_true", help="print the ranking as JSON")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="processes evaluating robots and drawing figures side by side "
+                   "(default: the idle cores; 1: all in this process; the results are the "
+                   "same)")
     add_catalog_option(p)
     p.set_defaults(func=_compare)
 
@@ -52,6 +56,8 @@ def _compare(args: argparse.Namespace) -> int:
     from dynsim.specs.task import load_task
 
     check_out(args.out)  # bad input first: nothing is computed for an unwritable --out
+    if args.workers is not None and args.workers < 1:
+        raise DynsimError(f"--workers: expected a number >= 1, got {args.workers}")
     task = load_task(args.task)
     criterion_function(args.criterion, [])
     if args.robots is None:
@@ -71,11 +77,12 @@ def _compare(args: argparse.Namespace) -> int:
         print(f"[{k}/{count}] {ev.robot}: {state}", file=sys.stderr, flush=True)
 
     result = compare(task, names, criterion=args.criterion, motor=not args.rigid,
-                     progress=progress, place=False if args.fixed_base else None)
+                     progress=progress, place=False if args.fixed_base else None,
+                     workers=args.workers)
     maps = _maps(result, task, not args.rigid) if args.maps and not args.no_plots else None
     out = write_report(result, args.out, plots=not args.no_plots,
                        progress=lambda msg: print(f"  {msg}", file=sys.stderr, flush=True),
-                       extra_figures=maps)
+                       extra_figures=maps, workers=args.workers)
     if args.json:
         print_json({"task": task.name, "tool": task.tool_dict(), "criterion": result.criterion,
                     "robots": result.rows})

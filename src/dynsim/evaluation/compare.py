@@ -9,6 +9,7 @@ from dynsim.catalog import catalog
 from dynsim.evaluation.metrics import Evaluation
 from dynsim.evaluation.placement import Executor, Placement, place_robot
 from dynsim.evaluation.ranking import rank
+from dynsim.parallel import fork_map
 from dynsim.serial.robot import Robot, load_robot
 from dynsim.specs.task import Task, load_task
 
@@ -43,7 +44,8 @@ class Comparison:
 def compare(task: Task | str | None = None, robots: Sequence[Robot | str] | None = None,
             criterion: str = "cycle_time",
             motor: bool = True, progress: Callable[[int, int, Evaluation], None] | None = None,
-            place: bool | None = None, executor: Executor | None = None) -> Comparison:
+            place: bool | None = None, executor: Executor | None = None,
+            workers: int | None = 1) -> Comparison:
     """Evaluate ``robots`` (default: the whole catalog) on ``task`` (default: "default").
 
     Args:
@@ -58,17 +60,25 @@ def compare(task: Task | str | None = None, robots: Sequence[Robot | str] | None
             without a region is an error). See :mod:`dynsim.evaluation.placement`.
         executor: evaluates placement candidates in parallel (robots given by name or
             file travel by that name).
+        workers: processes evaluating the robots side by side
+            (:func:`dynsim.parallel.fork_map`; None: the idle cores); 1 (the default) and
+            any executor keep them in this process. The result is the same.
     """
     task = task if isinstance(task, Task) else load_task(task or "default")
     names = list(catalog()) if robots is None else list(robots)
     loaded = [r if isinstance(r, Robot) else load_robot(r) for r in names]
     # -- placement: each robot at its best base (dynsim.evaluation.placement) --
+    def placed(k: int) -> Placement:
+        ref = names[k]
+        return place_robot(loaded[k], task, place, motor=motor, executor=executor,
+                           robot_ref=ref if isinstance(ref, str) else None)
+
     placements = []
-    for k, (robot, ref) in enumerate(zip(loaded, names, strict=True), 1):
-        placements.append(place_robot(robot, task, place, motor=motor, executor=executor,
-                                       robot_ref=ref if isinstance(ref, str) else None))
+    for k, placement in enumerate(fork_map(placed, range(len(loaded)),
+                                           workers=1 if executor is not None else workers), 1):
+        placements.append(placement)
         if progress is not None:
-            progress(k, len(loaded), placements[-1].evaluation)
+            progress(k, len(loaded), placement.evaluation)
     evaluations = [p.evaluation for p in placements]
     label, rows, order = rank(evaluations, criterion)
     for row, i in zip(rows, order, strict=True):

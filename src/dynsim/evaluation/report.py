@@ -14,6 +14,7 @@ from pathlib import Path
 from dynsim._io import atomic_directory, safe_filename, to_json
 from dynsim.evaluation.ranking import VERDICTS, verdict
 from dynsim.motion.summary import motion_csv
+from dynsim.parallel import fork_map
 
 #: Flat columns of ranking.csv, in order.
 CSV_COLUMNS = ("rank", "name", "verdict", "feasible", "min_cycle_time_s", "cycle_time_method",
@@ -87,8 +88,8 @@ def write_report(comparison, out: str | Path, plots: bool = True,
         progress: called with a line of progress now and then.
         extra_figures: robot name -> file name -> figure (e.g. placement maps), saved into
             ``robots/<name>/`` and shown in report.md beside the robot's own figures.
-        workers: processes drawing the figures (default: the idle cores; see
-            :func:`dynsim.plots.save_all`).
+        workers: processes drawing the figures and the 3-D views (default: the idle
+            cores; see :func:`dynsim.parallel.fork_map`).
     """
     from dynsim.geometry.animation import write_animation  # Pinocchio and meshcat on demand
 
@@ -99,7 +100,7 @@ def write_report(comparison, out: str | Path, plots: bool = True,
         (tmp / "ranking.json").write_text(to_json(payload), encoding="utf-8")
         (tmp / "ranking.csv").write_text(_ranking_csv(comparison.rows), encoding="utf-8")
         figures: dict[str, list[str]] = {}
-        jobs = []
+        jobs, views = [], []
         for ev, robot in zip(comparison.evaluations, comparison.robots, strict=True):
             if ev.motion is None:
                 continue
@@ -116,9 +117,12 @@ def write_report(comparison, out: str | Path, plots: bool = True,
                 robot_jobs = _robot_figures(ev, robot, folder)
                 figures[safe_filename(ev.robot)] = [path.name for _, _, path in robot_jobs]
                 jobs += robot_jobs
-                if progress:
-                    progress(f"3-D view for {ev.robot}")
-                write_animation(robot, m, task, folder / "animation.html")
+                views.append((robot, m, folder / "animation.html"))
+        if views:
+            if progress:
+                progress(f"{len(views)} 3-D views")
+            list(fork_map(lambda view: write_animation(view[0], view[1], task, view[2]), views,
+                          workers=workers))
         for name, extra in (extra_figures or {}).items() if plots else ():
             from dynsim.plots import save
 

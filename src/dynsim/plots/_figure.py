@@ -10,11 +10,8 @@ from __future__ import annotations
 import inspect
 import io
 import math
-import multiprocessing
 import os
-import sys
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,6 +22,7 @@ from matplotlib.transforms import Bbox
 
 from dynsim._io import atomic_write_bytes
 from dynsim.errors import ShapeError
+from dynsim.parallel import fork_map, idle_cores
 
 RAD_S_TO_RPM = 60.0 / (2.0 * math.pi)
 """Factor from [rad/s] to [r.p.m.]."""
@@ -245,26 +243,20 @@ def save_all(jobs: Sequence[FigureJob], dpi: int = 120, workers: int | None = No
     Each job's figure is built by ``function(**kwargs)`` and written by :func:`save`; a
     function that takes a ``figure`` argument (the per-joint figures) draws into the
     previous job's figure when the grid is the same, which spares building the axes and
-    their ticks again (so give jobs with the same grid one after the other). On Linux the
-    jobs are shared, in runs of neighbours, among forked worker processes (they
-    inherit the loaded modules, so they start at once), as many as the cores the load
-    average leaves idle; elsewhere, or with one worker, they run here one after the
-    other. The files are the same either way.
+    their ticks again (so give jobs with the same grid one after the other). The jobs
+    are shared, in runs of neighbours, among forked processes
+    (:func:`dynsim.parallel.fork_map`: they inherit the loaded modules, so they start at
+    once). The files are the same either way.
 
     Args:
         jobs: the figures.
         dpi: resolution [dots per inch].
         workers: processes to use (default: the idle cores, at most one per job).
     """
-    count = min(len(jobs), _idle_cores() if workers is None else workers)
-    if count < 2 or "fork" not in multiprocessing.get_all_start_methods() \
-            or not sys.platform.startswith("linux"):
-        _save_jobs(list(jobs), dpi)
-        return
+    count = max(1, min(len(jobs), idle_cores() if workers is None else workers))
     cut = np.linspace(0, len(jobs), count + 1).round().astype(int)  # neighbours stay together
     shares = [list(jobs[a:b]) for a, b in zip(cut[:-1], cut[1:], strict=True)]
-    with ProcessPoolExecutor(count, mp_context=multiprocessing.get_context("fork")) as pool:
-        list(pool.map(_save_jobs, shares, [dpi] * count))
+    list(fork_map(lambda share: _save_jobs(share, dpi), shares, workers=count))
 
 
 def _save_jobs(jobs: list[FigureJob], dpi: int) -> None:
@@ -277,11 +269,3 @@ def _save_jobs(jobs: list[FigureJob], dpi: int) -> None:
         save(previous, path, dpi)
 
 
-def _idle_cores() -> int:
-    """Cores not busy with other work: the core count less the load average of others."""
-    cores = os.cpu_count() or 1
-    try:
-        load = os.getloadavg()[0]
-    except (AttributeError, OSError):  # no load average on this system
-        return cores
-    return max(1, min(cores, round(cores - load + 1.0)))  # + 1: this process is in the load
