@@ -93,3 +93,38 @@ def test_the_report_page_escapes_its_text():
     for raw in users:
         assert raw not in text and html.escape(raw) in text
     assert 'href="a&quot;b.html"' in text and "data:image/png;base64,iVBORw==" in text
+
+
+def test_the_mesh_cache_gives_the_same_meshes_and_survives_corruption(tmp_path, monkeypatch,
+                                                                       robot_by_name):
+    from dynsim.geometry import animation
+
+    robot = robot_by_name("ur5")
+    task = dynsim.load_task("default")
+    monkeypatch.setenv("DYNSIM_CACHE", str(tmp_path))
+    animation._mesh_file.cache_clear()
+    animation_html(robot, dynsim.plan(robot, task), task)  # reads the mesh files, stores them
+    stored = sorted((tmp_path / "meshes").glob("*.npz"))
+    assert len(stored) >= 6  # one per mesh file of the UR5's links
+    files = sorted(str(p) for p in (robot.urdf_path.parents[1] / "meshes" / "ur5").rglob(
+        "*.dae"))[:3]  # three of the UR5's own, stored above
+    fresh = {path: animation._read_mesh_file(path) for path in files}  # from the files
+
+    def check():  # what _mesh_file gives (from the cache) is what the files give
+        animation._mesh_file.cache_clear()
+        for path in files:
+            got = animation._mesh_file(path)
+            assert len(got) == len(fresh[path])
+            for (m, c), (m0, c0) in zip(got, fresh[path], strict=True):
+                assert np.array_equal(m.vertices, m0.vertices) and c == c0
+                assert np.array_equal(m.faces, m0.faces)
+
+    with monkeypatch.context() as m:  # from the cache alone: the files are not read
+        m.setattr(animation, "_read_mesh_file", lambda path: pytest.fail(f"read {path}"))
+        check()
+    for entry in stored:
+        entry.write_bytes(b"not a zip")  # corrupt entries are read again from their files
+    check()
+    assert sorted((tmp_path / "meshes").glob("*.npz")) == stored  # the same entries ...
+    assert sum(p.read_bytes()[:2] == b"PK" for p in stored) == len(files)  # ... stored again
+    animation._mesh_file.cache_clear()

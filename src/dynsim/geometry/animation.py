@@ -12,6 +12,10 @@ mesh embedded), so the page opens in a browser with no network and no server.
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import io
+import zipfile
 from functools import cache
 from pathlib import Path
 
@@ -23,7 +27,8 @@ import umsgpack
 import yourdfpy
 from meshcat.animation import Animation
 
-from dynsim._io import atomic_write_text
+from dynsim._io import atomic_write_bytes, atomic_write_text
+from dynsim.compile import cache_dir
 from dynsim.errors import ModelError
 from dynsim.geometry import collision_pinocchio_backend as backend
 from dynsim.geometry.bodies import payload_box
@@ -173,9 +178,42 @@ def _visual_meshes(geometry, urdf: Path, colour: int | None) -> list[tuple[trime
     return out
 
 
+#: Version of the mesh cache's files (bump it when what is stored changes).
+MESH_CACHE_VERSION = 1
+
+
 @cache
 def _mesh_file(path: str) -> tuple[tuple[trimesh.Trimesh, int], ...]:
-    """The meshes of a mesh file, in its own frame, merged by colour (cached per file)."""
+    """The meshes of a mesh file, in its own frame, merged by colour.
+
+    Cached per file in this process, and on disk under ``<cache>/meshes`` (the folder of
+    :func:`dynsim.compile.cache_dir`) keyed by the file's path, size and modification
+    time: reading a COLLADA file and merging its vertices takes most of a page's time. An
+    unreadable cache entry is computed again.
+    """
+    stat = Path(path).stat()
+    key = hashlib.sha256(f"{MESH_CACHE_VERSION}|{Path(path).resolve()}|{stat.st_size}|"
+                         f"{stat.st_mtime_ns}".encode()).hexdigest()[:20]
+    stored = cache_dir() / "meshes" / f"{key}.npz"
+    try:
+        with np.load(stored, allow_pickle=False) as data:
+            return tuple((trimesh.Trimesh(data[f"v{i}"], data[f"f{i}"], process=False),
+                          int(data["rgb"][i])) for i in range(len(data["rgb"])))
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile):  # none yet, or unreadable
+        pass
+    out = _read_mesh_file(path)
+    buffer = io.BytesIO()
+    arrays = {f"{kind}{i}": getattr(mesh, name) for i, (mesh, _) in enumerate(out)
+              for kind, name in (("v", "vertices"), ("f", "faces"))}
+    np.savez(buffer, rgb=np.array([rgb for _, rgb in out], dtype=np.int64), **arrays)
+    with contextlib.suppress(OSError):  # a read-only cache only costs time
+        stored.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(stored, buffer.getvalue())
+    return out
+
+
+def _read_mesh_file(path: str) -> tuple[tuple[trimesh.Trimesh, int], ...]:
+    """The meshes of a mesh file, read with trimesh and merged by colour."""
     try:
         scene = trimesh.load(path, force="scene")
     except (OSError, ValueError) as err:
