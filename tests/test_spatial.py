@@ -98,3 +98,23 @@ def test_offset_motion_is_the_motion_of_the_carried_frame():
     same = spatial.offset_motion(pose, twist, accel, np.eye(4))
     for got, want in zip(same, (pose, twist, accel), strict=True):
         np.testing.assert_array_equal(got, want)
+
+
+def test_matrix_to_quaternion_gives_back_the_rotation():
+    from dynsim.spatial import matrix_to_quaternion, rot_axis
+
+    rng = np.random.default_rng(7)
+    axes = rng.normal(size=(500, 3))
+    axes /= np.linalg.norm(axes, axis=1)[:, None]
+    angles = rng.uniform(-np.pi, np.pi, 500)
+    axes[:6] = np.repeat(np.eye(3), 2, axis=0)  # half-turns and no turn about each axis
+    angles[:6] = [np.pi, 0.0] * 3
+    rot = rot_axis(axes, angles)
+    w, x, y, z = np.moveaxis(matrix_to_quaternion(rot), -1, 0)
+    back = np.stack([  # the rotation of a unit quaternion, written out
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]).transpose(2, 0, 1)
+    assert np.abs(back - rot).max() < 1e-14
+    assert np.allclose(w**2 + x**2 + y**2 + z**2, 1.0, atol=1e-15) and np.all(w >= 0)
+    assert np.allclose(np.abs(w), np.abs(np.cos(angles / 2)), atol=1e-12)

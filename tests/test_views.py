@@ -128,3 +128,30 @@ def test_the_mesh_cache_gives_the_same_meshes_and_survives_corruption(tmp_path, 
     assert sorted((tmp_path / "meshes").glob("*.npz")) == stored  # the same entries ...
     assert sum(p.read_bytes()[:2] == b"PK" for p in stored) == len(files)  # ... stored again
     animation._mesh_file.cache_clear()
+
+
+def test_the_animation_moves_the_payload_with_the_flange(monkeypatch, robot_by_name):
+    import umsgpack
+
+    from dynsim.geometry import animation
+
+    robot, task = robot_by_name("ur5"), dynsim.load_task("default")
+    motion = dynsim.plan(robot, task)
+    sent = {}
+    monkeypatch.setattr(animation, "viewer_page",
+                        lambda title, text, facts, commands: sent.setdefault("c", commands))
+    animation.animation_html(robot, motion, task)
+    clips = next(c for c in map(umsgpack.unpackb, sent["c"]) if c["type"] == "set_animation")
+    clip = next(a["clip"] for a in clips["animations"] if a["path"].endswith("robot/payload"))
+    tracks = {t["name"]: [k["value"] for k in t["keys"]] for t in clip["tracks"]}
+    frames = np.arange(len(tracks[".position"])) / animation.FPS
+    q = np.column_stack([np.interp(frames, motion.t, motion.q[:, j]) for j in range(6)])
+    flange = motion.base @ robot.forward_kinematics(q)  # the hand path's FK, in the cell
+    x, y, z, w = np.array(tracks[".quaternion"]).T  # three.js order
+    rot = np.stack([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]).transpose(2, 0, 1)
+    assert len(frames) > 100
+    assert np.abs(np.array(tracks[".position"]) - flange[:, :3, 3]).max() < 1e-9
+    assert np.abs(rot - flange[:, :3, :3]).max() < 1e-9

@@ -106,6 +106,30 @@ def matrix_to_rpy(rot: ArrayLike) -> Array:
     return np.stack([roll, pitch, yaw], axis=-1)
 
 
+def matrix_to_quaternion(rot: ArrayLike) -> Array:
+    """Unit quaternions ``[w, x, y, z]`` of rotation matrices (..., 3, 3), with w >= 0.
+
+    Shepperd's method: from the largest of 1 + trace and 1 + 2R_ii − trace, so every
+    rotation (half-turns included) is exact to round-off.
+    """
+    r = np.asarray(rot, dtype=float)
+    m00, m11, m22 = r[..., 0, 0], r[..., 1, 1], r[..., 2, 2]
+    candidates = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22,
+                           1 - m00 + m11 - m22, 1 - m00 - m11 + m22], axis=-1)
+    pick = candidates.argmax(axis=-1)
+    s = 2.0 * np.sqrt(np.take_along_axis(candidates, pick[..., None], axis=-1)[..., 0])
+    d21, d02, d10 = r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0], \
+        r[..., 1, 0] - r[..., 0, 1]
+    s01, s02, s12 = r[..., 0, 1] + r[..., 1, 0], r[..., 0, 2] + r[..., 2, 0], \
+        r[..., 1, 2] + r[..., 2, 1]
+    options = np.stack([np.stack([s * s / 4, d21, d02, d10], axis=-1) / s[..., None],
+                        np.stack([d21, s * s / 4, s01, s02], axis=-1) / s[..., None],
+                        np.stack([d02, s01, s * s / 4, s12], axis=-1) / s[..., None],
+                        np.stack([d10, s02, s12, s * s / 4], axis=-1) / s[..., None]], axis=-2)
+    q = np.take_along_axis(options, pick[..., None, None], axis=-2)[..., 0, :]
+    return np.where(q[..., :1] < 0, -q, q)
+
+
 def transform(rot: ArrayLike | None = None, pos: ArrayLike | None = None) -> Array:
     """Build homogeneous transforms from rotations (..., 3, 3) and translations (..., 3) [m]."""
     rot = np.eye(3) if rot is None else np.asarray(rot, dtype=float)

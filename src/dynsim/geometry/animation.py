@@ -37,6 +37,7 @@ from dynsim.geometry.files import resolve_mesh
 from dynsim.geometry.pages import viewer_page
 from dynsim.motion.plan import Motion
 from dynsim.serial.robot import Robot
+from dynsim.spatial import matrix_to_quaternion
 from dynsim.specs.task import Task
 
 #: Frames per second of the animation clip.
@@ -84,12 +85,16 @@ def animation_html(robot: Robot, motion: Motion, task: Task, fps: int = FPS) -> 
                                             mg.MeshPhongMaterial(color=COLOURS["contact"]))
         vis["contacts"][f"c{i}"].set_transform(where)
     animation = Animation(default_framerate=fps)
+    position = poses[..., :3, 3].tolist()
+    w_xyz = matrix_to_quaternion(poses[..., :3, :3])
+    quaternion = np.concatenate([w_xyz[..., 1:], w_xyz[..., :1]], axis=-1).tolist()  # x y z w
+    nodes = [("robot", link) for link in links]
+    nodes += [("robot", "payload")] if box is not None else []
     for i in range(len(frames)):
         with animation.at_frame(vis, i) as frame:
-            for k, link in enumerate(links):
-                frame["robot"][link].set_transform(poses[i, k])
-            if box is not None:
-                frame["robot"]["payload"].set_transform(poses[i, -1])
+            for k, (group, node) in enumerate(nodes):
+                frame[group][node].set_property("position", "vector3", position[i][k])
+                frame[group][node].set_property("quaternion", "quaternion", quaternion[i][k])
     vis.set_animation(animation, play=True, repetitions=0)
     extent = max(1.0, float(np.abs(poses[:, :, :3, 3]).max()))
     vis["/Cameras/default/rotated/<object>"].set_property(
