@@ -16,6 +16,7 @@ import pytest
 import dynsim
 import dynsim.parallel
 from dynsim.cli import main
+from dynsim.data import TASKS_DIR
 from dynsim.errors import SpecError
 from dynsim.sweep import load_sweep
 from dynsim.sweep import run as sweep_run
@@ -127,16 +128,23 @@ def test_an_interrupted_sweep_resumes(tmp_path, monkeypatch):
     ("task: default\nvary: {}\n", "vary"),
     (SPEC.replace("robots: [ur10]", "robots: ur10"), "robots"),
     (SPEC.replace("robots: [ur10]", "robots: [ur10, ur10]"), "robots"),
+    (SPEC.replace("robots: [ur10]", "robots: [ur_10]"), "robots[0]"),
+    (SPEC.replace("robots: [ur10]", "robots: [nosuch.yaml]"), "robots[0]"),
+    (SPEC.replace("[0.5, 4.0]", "[1, 1.0]"), "vary.payload_kg[1]"),
+    (SPEC.replace("task: default", "task: t.yaml"), "placements.ur_5"),
     (SPEC + "place: yes please\n", "place"),
     (SPEC + "workers: 3\n", "workers"),
     (SPEC.replace("task: default", "task: missing.yaml"), "task"),
     (SPEC.replace("task: default", "task: bench_top") + "place: true\n", "place"),
 ])
 def test_bad_sweep_files(tmp_path, capsys, text, field):
+    task = (TASKS_DIR / "default.yaml").read_text() + "placements: {ur_5: null}\n"
+    write(tmp_path, task, "t.yaml")  # a task whose placements name no candidate
     path = write(tmp_path, text)
     with pytest.raises(SpecError) as err:
         load_sweep(path)
-    assert str(path) in str(err.value) and f"{field}:" in str(err.value)
+    where = tmp_path / "t.yaml" if field.startswith("placements") else path  # the file at fault
+    assert str(where) in str(err.value) and f"{field}:" in str(err.value)
     assert main(["sweep", str(path), "--out", str(tmp_path / "o")]) == 2
     message = capsys.readouterr().err
     assert message.count("\n") == 1 and "Traceback" not in message

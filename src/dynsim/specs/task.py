@@ -36,7 +36,8 @@ A task file whose waypoints are all the same pose (no motion) is refused. The pa
 starts at rest at the first waypoint, so a ``dwell_s`` given on it is refused
 unless later cycles arrive there again; a ``dwell_s`` given on a waypoint equal to the one
 before it (where the tool never arrives) is refused too: no dwell is silently dropped.
-A ``bases`` key must name a candidate robot (checked by :meth:`Task.check_bases`).
+A ``bases`` or ``placements`` key must name a candidate robot (checked by
+:meth:`Task.check_bases`).
 
 With a ``tool`` every candidate drives the TCP (the point ``tool`` in its flange frame)
 along the straight lines between the waypoints; its flange goes to ``T_tcp · tool⁻¹``
@@ -339,7 +340,9 @@ class Task:
                 "frame; the waypoints are TCP poses.")
 
     def check_bases(self, robots: Iterable[str]) -> None:
-        """Refuse a ``bases`` entry naming none of ``robots`` (it would silently not apply).
+        """Refuse a ``bases`` or ``placements`` entry naming none of ``robots`` (unused).
+
+        Such an entry would silently not apply.
 
         Args:
             robots: the names a ``bases`` key may take (the candidates and the catalog).
@@ -348,12 +351,13 @@ class Task:
             SpecError: names the entry, with the closest name ("did you mean").
         """
         known = sorted(set(robots))
-        for name in self.bases:
-            if name not in known:
-                close = difflib.get_close_matches(name, known, n=1)
-                hint = f" (did you mean {close[0]}?)" if close else ""
-                raise SpecError(self.source, f"bases.{name}", f"no candidate robot is named "
-                                f"{name!r}{hint}; expected one of {', '.join(known)}")
+        for key, names in (("bases", self.bases), ("placements", self.placements)):
+            for name in names:
+                if name not in known:
+                    close = difflib.get_close_matches(name, known, n=1)
+                    hint = f" (did you mean {close[0]}?)" if close else ""
+                    raise SpecError(self.source, f"{key}.{name}", f"no candidate robot is "
+                                    f"named {name!r}{hint}; expected one of {', '.join(known)}")
 
     def base_for(self, robot_name: str) -> Array:
         """Base pose (4, 4) of ``robot_name`` in the cell: its ``bases`` entry or ``base``."""

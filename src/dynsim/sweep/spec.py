@@ -14,6 +14,7 @@ Schema (``?`` marks optional keys)::
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import itertools
 import json
@@ -109,6 +110,8 @@ def parse_sweep(data: Any, source: str = "", base_dir: Path | None = None) -> Sw
         if not isinstance(values, list) or not values:
             raise SpecError(source, f"vary.{key}", f"expected a non-empty list of values, "
                             f"got {values!r}")
+        _check_values(source, key, values)
+    _check_robots(source, names, task_data, str(task_path))
     place = _flag(source, "place", data.get("place", False))
     if place and "placement" not in task_data and not task_data.get("placements"):
         raise SpecError(source, "place", f"the task {task_path.name} has no placement region "
@@ -122,6 +125,37 @@ def parse_sweep(data: Any, source: str = "", base_dir: Path | None = None) -> Sw
                      place=place,
                      motor=not _flag(source, "rigid", data.get("rigid", False)),
                      criterion=criterion, source=source)
+
+
+def _check_values(source: str, key: str, values: list) -> None:
+    """Refuse a value given twice (a row is its values and its robot).
+
+    A value that makes the task invalid is not refused here: its rows record the error
+    and the sweep goes on (:func:`dynsim.sweep`).
+    """
+    for i, value in enumerate(values):
+        if any(value == other for other in values[:i]):
+            raise SpecError(source, f"vary.{key}[{i}]", f"{value!r} is already given; "
+                            "expected each value once")
+
+
+def _check_robots(source: str, names: Sequence[str], task_data: Mapping[str, Any],
+                  task_source: str) -> None:
+    """Refuse an unknown robot, and task ``bases``/``placements`` entries naming none.
+
+    A robot is a catalog name or an existing file.
+    """
+    known = set(catalog())
+    for i, name in enumerate(names):
+        if is_path(name):
+            if not Path(name).is_file():
+                raise SpecError(source, f"robots[{i}]", f"no such robot file {name!r}")
+        elif name not in known:
+            close = difflib.get_close_matches(name, sorted(known), n=1)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            raise SpecError(source, f"robots[{i}]", f"no catalog robot is named {name!r}"
+                            f"{hint}; `dynsim robots` lists them")
+    parse_task(task_data, task_source).check_bases(known | set(names))
 
 
 def load_sweep(path: str | os.PathLike[str]) -> SweepSpec:
