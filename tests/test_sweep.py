@@ -159,6 +159,11 @@ def test_cli_bad_options(tmp_path, capsys, monkeypatch):
     assert main(["sweep", str(path), "--out", str(tmp_path / "o"),
                  "--scheduler", "tcp://127.0.0.1:9"]) == 2
     assert "cannot reach the Dask scheduler" in capsys.readouterr().err
+    for address in ("foo", "http://localhost:8786"):  # not addresses: one line, exit 2
+        assert main(["sweep", str(path), "--out", str(tmp_path / "o"),
+                     "--scheduler", address]) == 2
+        message = capsys.readouterr().err
+        assert "expected a Dask scheduler address" in message and message.count("\n") == 1
     assert not (tmp_path / "o").exists()
 
 

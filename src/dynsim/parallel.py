@@ -50,6 +50,9 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
     if scheduler is not None:
         try:
             client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except ValueError as err:  # not an address: no port, an unknown scheme, ...
+            raise DynsimError(f"--scheduler {scheduler}: expected a Dask scheduler address "
+                              f"such as tcp://HOST:8786 ({err})") from err
         except (OSError, TimeoutError) as err:
             raise DynsimError(f"--scheduler {scheduler}: cannot reach the Dask scheduler "
                               f"({err})") from err
