@@ -280,3 +280,18 @@ def test_compare_cli_writes_placements_and_maps(tmp_path, capsys):
     assert "](robots/ur10/placement_map.png)" in (out / "report.md").read_text()
     header, line = (out / "ranking.csv").read_text().splitlines()[:2]
     assert "base_position_m" in header and "placements_evaluated" in header
+
+
+def test_the_screen_never_drops_a_base_the_evaluation_reaches(robot_by_name):
+    robot, task = robot_by_name("ur5"), load_task("default")
+    region, nominal = task.placement_for("ur5"), task.base_for("ur5")
+    offsets = pl.grid(region, (3, 3, 1, 1))
+    scr = sc.screen(robot, task, region.base(nominal, offsets))
+    reached = 0
+    for k, offset in enumerate(offsets):
+        ev = evaluate(robot, task, base=region.base(nominal, offset), optimal=False)
+        if not any(r.kind == "unreachable" for r in ev.reasons):
+            reached += 1
+            assert scr.reachable[k], f"offset {offset}: reachable, screened unreachable"
+            assert scr.least_cycle_time[k] <= ev.min_cycle_time_s  # whichever branch it took
+    assert reached >= 5  # the UR5 reaches most of this region (the nominal base among them)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynsim.errors import UnreachableError
+from dynsim.evaluation.metrics import MAX_BRANCHES
 from dynsim.motion.cartesian import cartesian_path
 from dynsim.rigid import GRAVITY, Payload
 from dynsim.serial import ik
@@ -121,7 +122,7 @@ def coarse_path(task: Task) -> CoarsePath:
                       moving, path.duration - moving, len(poses))
 
 
-def screen(robot: Robot, task: Task, bases: np.ndarray, branches: int = 4,
+def screen(robot: Robot, task: Task, bases: np.ndarray, branches: int = MAX_BRANCHES,
            gravity: np.ndarray | tuple = GRAVITY) -> Screen:
     """Screen candidate base poses (C, 4, 4) (cell frame) for ``task``, all at once.
 
@@ -129,9 +130,11 @@ def screen(robot: Robot, task: Task, bases: np.ndarray, branches: int = 4,
     for :func:`dynsim.plan` (:func:`start_solutions`); up to ``branches`` of those
     solutions, nearest mid-range first, are each carried through the coarse samples
     (:func:`coarse_path`) from the previous solution, every candidate and branch in one
-    batched solve per sample. A candidate's estimates come from its first surviving
-    branch (the one the plan prefers), its joint rates per unit of r from
-    ``q′ = J⁺ dX/dr``.
+    batched solve per sample (as many branches as the evaluation may choose among,
+    :data:`~dynsim.evaluation.metrics.MAX_BRANCHES`: it takes the nearest collision-free
+    one). A candidate's estimates come from its first surviving branch (the one the plan
+    prefers), its joint rates per unit of r from ``q′ = J⁺ dX/dr``; its lower bound is the
+    least over the surviving branches, so it holds whichever the evaluation takes.
     """
     bases = np.asarray(bases, float).reshape(-1, 4, 4)
     coarse = coarse_path(task)
@@ -168,7 +171,8 @@ def screen(robot: Robot, task: Task, bases: np.ndarray, branches: int = 4,
             q = path_q[survivors[0]]
             cycle[c] = _speed_bound_cycle(robot, task, coarse, q, bases[c])
             static[c] = _static_ratio(robot, task, q, bases[c], gravity)
-            least[c] = _travel_bound_cycle(robot, task, coarse, q)
+            least[c] = min(_travel_bound_cycle(robot, task, coarse, path_q[b])
+                           for b in survivors)
     return Screen(reached, error, cycle, static, least)
 
 
