@@ -59,7 +59,7 @@ INITIAL_EVALUATIONS = 3
 POLL_EVALUATIONS = 1
 
 #: Most full evaluations of one search (initial ones and refinement together).
-MAX_EVALUATIONS = 3
+MAX_EVALUATIONS = 6
 
 #: Least gain in the estimated cycle time (a fraction) for which the refinement spends a
 #: full evaluation on a neighbour (the grid's candidates need none).
