@@ -253,15 +253,20 @@ def test_placement_map_cells_and_figure(ur10_search):
 
 def test_placement_map_figure_marks_every_kind():
     x, y = np.array([0.0, 0.1, 0.2]), np.array([0.0, 0.1])
-    kinds = np.array([["feasible", "feasible if slower", "unreachable"],
-                      ["infeasible at any speed", "feasible", "unreachable"]], dtype=object)
+    from dynsim.evaluation.ranking import VERDICTS
+
+    feasible, retimed, never, unreachable = VERDICTS  # the names the rows carry
+    kinds = np.array([[feasible, retimed, unreachable],
+                      [never, feasible, unreachable]], dtype=object)
     times = np.array([[3.0, 4.0, np.nan], [np.nan, 2.5, np.nan]])
     fig = plots.placement_map(x, y, times, kinds, chosen=(0.1, 0.1))
     labels = fig.axes[0].get_legend_handles_labels()[1]
     assert {"chosen placement", "unreachable", "infeasible at any speed",
-            "feasible if slower (over a limit as specified)"} <= set(labels)
+            "feasible if retimed (over a limit as specified)"} <= set(labels)
     with pytest.raises(dynsim.ShapeError):
         plots.placement_map(x, y, times[:1], kinds)
+    with pytest.raises(dynsim.ShapeError, match="unknown"):
+        plots.placement_map(x, y, times, np.where(kinds == retimed, "slower", kinds))
 
 
 def test_compare_cli_writes_placements_and_maps(tmp_path, capsys):

@@ -11,7 +11,7 @@ from dynsim.errors import ShapeError
 from dynsim.plots._figure import Figure
 
 #: How a cell that is not feasible is drawn: verdict -> (marker, label).
-MARKS = {"feasible if slower": ("x", "feasible if slower (over a limit as specified)"),
+MARKS = {"feasible if retimed": ("x", "feasible if retimed (over a limit as specified)"),
          "infeasible at any speed": ("s", "infeasible at any speed"),
          "unreachable": (None, "unreachable")}
 
@@ -24,7 +24,7 @@ def placement_map(x, y, cycle_time, verdict, chosen=None, yaw: float = 0.0,
         x: base offsets of the grid columns [m], (nx,).
         y: base offsets of the grid rows [m], (ny,).
         cycle_time: minimum cycle time [s] per cell, NaN where there is none, (ny, nx).
-        verdict: each cell's verdict, ``feasible``, ``feasible if slower``,
+        verdict: each cell's verdict, ``feasible``, ``feasible if retimed``,
             ``infeasible at any speed`` or ``unreachable``, (ny, nx).
         chosen: the chosen (x, y) offset [m], or None.
         yaw: the yaw offset of the map [rad] (named in the title).
@@ -39,6 +39,10 @@ def placement_map(x, y, cycle_time, verdict, chosen=None, yaw: float = 0.0,
     if times.shape != (len(y), len(x)) or kinds.shape != times.shape:
         raise ShapeError(f"cycle_time and verdict must have shape ({len(y)}, {len(x)}), got "
                          f"{times.shape} and {kinds.shape}")
+    unknown = set(kinds.ravel()) - {"feasible", *MARKS}
+    if unknown:
+        raise ShapeError(f"verdict: unknown {sorted(unknown)}; expected feasible or one of "
+                         f"{', '.join(MARKS)}")
     fig = Figure(figsize=(6.0, 4.8), layout="constrained")
     ax = fig.add_subplot()
     edges = [_edges(v) for v in (x, y)]
