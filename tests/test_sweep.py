@@ -82,6 +82,10 @@ def test_output_files(done):
     assert len(table) == 4 and list(table[0])[:3] == ["payload_kg", "speed_m_s", "robot"]
     assert float(table[0]["min_cycle_time_s"]) == result.rows[0]["min_cycle_time_s"]
     assert table[1]["error"] and not table[0]["error"]
+    from dynsim.evaluation.report import CSV_COLUMNS
+
+    assert set(CSV_COLUMNS) <= set(table[0])  # every column ranking.csv has
+    assert float(table[0]["min_clearance_m"]) == result.rows[0]["min_clearance_m"]
     import pyarrow.parquet as pq
 
     parquet = pq.read_table(out / "results.parquet").to_pylist()

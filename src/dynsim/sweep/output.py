@@ -14,16 +14,12 @@ from pathlib import Path
 from typing import Any
 
 from dynsim._io import atomic_directory, json_ready, to_json
+from dynsim.evaluation.report import CSV_COLUMNS
 
-#: Ranking fields of a row, in the order of the result columns (after the varied fields
-#: and the robot).
-RESULT_COLUMNS = (
-    "name", "rank", "verdict", "feasible", "min_cycle_time_s", "nominal_cycle_time_s",
-    "scaled_cycle_time_s", "speed_scale", "binding", "peak_torque_ratio", "rms_torque_ratio",
-    "peak_speed_ratio", "energy_J", "energy_net_J", "min_manipulability", "min_conditioning",
-    "joint_limit_margin", "crosscheck_tau_rel_error", "drive_model", "limit_margin", "score",
-    "base_position_m", "base_rpy_deg", "placement_offset", "placements_evaluated",
-    "placements_screened", "reasons", "warnings", "error")
+#: Columns of results.csv after the varied fields and the robot: ranking.csv's, then the
+#: sweep's own (the score the ranking used, the placement offset and screen count, the error).
+RESULT_COLUMNS = ("name", "rank", *(c for c in CSV_COLUMNS if c not in ("name", "rank")),
+                  "score", "placement_offset", "placements_screened", "error")
 
 ROWS_FILE = "rows.jsonl"
 
