@@ -88,7 +88,8 @@ def _compare(args: argparse.Namespace) -> int:
                     "robots": result.rows})
     else:
         print(f"task {task.name!r}, criterion {result.criterion}, "
-              f"{len(result.rows)} robots, {time.perf_counter() - start:.1f} s")
+              f"{len(result.rows)} robot{'s' if len(result.rows) != 1 else ''}, "
+              f"{time.perf_counter() - start:.1f} s")
         if task.describe_tool():
             print(task.describe_tool())
         placed = any(r["placement_region"] for r in result.rows)

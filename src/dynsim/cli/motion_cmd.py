@@ -92,7 +92,8 @@ def _plots(folder: Path, robot, motion, task, tau, reference, label: str, other:
                                            title=f"{head}: torque vs speed"),
         "stick_figure": plots.stick_figure(robot, motion.q,
                                            tool_path=(motion.poses @ task.tool)[:, :3, 3],
-                                           t=motion.t, title=f"{head}: arm and tool path"),
+                                           t=motion.t, title=f"{head}: arm and tool path",
+                                           tool=task.tool),
     }
     for name, fig in figures.items():
         plots.save(fig, folder / f"{name}.png", dpi=90)

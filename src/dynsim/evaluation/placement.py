@@ -132,7 +132,8 @@ class Placement:
         """The ranking row's placement fields (JSON-ready)."""
         return {
             "base_position_m": [float(v) for v in self.base[:3, 3]],
-            "base_rpy_deg": [float(v) for v in np.degrees(matrix_to_rpy(self.base[:3, :3]))],
+            "base_rpy_deg": [round(float(v), 9) + 0.0  # no -0 or 1e-15 from round-off
+                             for v in np.degrees(matrix_to_rpy(self.base[:3, :3]))],
             "placement_offset": {"x_m": float(self.offset[0]), "y_m": float(self.offset[1]),
                                  "z_m": float(self.offset[2]),
                                  "yaw_deg": float(np.degrees(self.offset[3]))},
@@ -286,7 +287,9 @@ class _Runner:
         _, offset, ev = best
         if self.region is not None and not ev.feasible and ev.reasons:
             first = ev.reasons[0]
-            where = (f"the best of {len(self.trials)} placements evaluated ({screened} "
+            tried = (f"the best of {len(self.trials)} placements" if len(self.trials) > 1
+                     else "the one placement")
+            where = (f"{tried} evaluated ({screened} "
                      f"screened) in the region {self.region.describe()}")
             ev = _with_reasons(ev, (type(first)(first.kind, f"{first.message} [{where}]",
                                                 first.time_s, first.joint, first.value),

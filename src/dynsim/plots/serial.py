@@ -270,7 +270,7 @@ def torque_speed(qd, tau, joint_names: Sequence[str], prismatic=None, velocity_l
         if inside is not None:
             out = ~inside(speed, tau[:, i])
             ax.scatter(speed[out], tau[:, i][out], color="red", s=10, zorder=3)
-            ax.set_title(f"{joint_names[i]}: {int(out.sum())} of {len(out)} outside",
+            ax.set_title(f"{joint_names[i]}: {int(out.sum())} of {len(out)} samples outside",
                          fontsize="medium", color="red" if out.any() else "black")
         ax.set_xlabel(f"speed [{unit.speed_unit}]")
         ax.set_ylabel(unit.effort_label)
@@ -278,12 +278,12 @@ def torque_speed(qd, tau, joint_names: Sequence[str], prismatic=None, velocity_l
 
 
 def stick_figure(robot, q, instants: int = 5, tool_path=None, title: str | None = None,
-                 t=None, timing: str | None = SPECIFIED) -> Figure:
+                 t=None, timing: str | None = SPECIFIED, tool=None) -> Figure:
     """A 3-D stick figure of the arm at a few instants of a motion, in the robot base frame.
 
-    Each instant is one polyline base origin → joint-frame origins → flange origin, from
-    :meth:`dynsim.Robot.state` (joint frames and flange); early instants pale blue, late
-    ones dark. Axes are equally scaled.
+    Each instant is one polyline base origin → joint-frame origins → flange origin (→ the
+    TCP, with a ``tool``), from :meth:`dynsim.Robot.state` (joint frames and flange); early
+    instants pale blue, late ones dark. Axes are equally scaled.
 
     Args:
         robot: a :class:`dynsim.Robot` .
@@ -294,6 +294,8 @@ def stick_figure(robot, q, instants: int = 5, tool_path=None, title: str | None 
         t: sample times [s], (T,), for the legend (else sample indices).
         timing: which timing of the motion this is, appended to the title in parentheses
             (e.g. "scaled ×0.83", "time-optimal"); None: no label.
+        tool: the TCP in the flange frame, (4, 4) (a task's ``tool``): each polyline goes
+            on to the TCP, so it meets the tool path.
 
     Returns:
         The figure; its 3-D axes hold one polyline per instant, then the tool path.
@@ -308,8 +310,10 @@ def stick_figure(robot, q, instants: int = 5, tool_path=None, title: str | None 
     picks = np.unique(np.linspace(0, len(q) - 1, min(instants, len(q))).round().astype(int))
     state = robot.state(q[picks])
     frames, flange = state.frames, state.flange
-    points = np.concatenate([np.zeros((len(picks), 1, 3)), frames[..., :3, 3],
-                             flange[:, None, :3, 3]], axis=1)
+    ends = [flange[:, None, :3, 3]]
+    if tool is not None and not np.allclose(tool, np.eye(4)):
+        ends.append((flange @ np.asarray(tool, dtype=float))[:, None, :3, 3])
+    points = np.concatenate([np.zeros((len(picks), 1, 3)), frames[..., :3, 3], *ends], axis=1)
     fig = Figure(figsize=(6.4, 6.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     colours = matplotlib.colormaps["Blues"]
