@@ -6,7 +6,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from dynsim.evaluation.cycle_time import refine_least, torque_parts
+from dynsim.evaluation.cycle_time import LIMIT_TOL, peak_ratios, refine_least, torque_parts
 from dynsim.motion.plan import plan
 from dynsim.rigid import Payload
 from dynsim.serial.robot import Robot
@@ -20,14 +20,15 @@ class PayloadLimit:
     Attributes:
         mass_kg: the largest payload [kg] the robot may carry on the task: the smaller of
             ``torque_kg`` and the rated payload.
-        torque_kg: the largest payload [kg] within every torque limit at the task's timing
-            (0 if even an empty tool exceeds a limit somewhere: then ``feasible_empty`` is
-            False; inf if no torque depends on it).
+        torque_kg: the largest payload [kg] within every torque limit at the task's timing,
+            >= 0 (0 if even an empty tool exceeds a limit somewhere: then ``feasible_empty``
+            is False; inf if no torque depends on it).
         rated_kg: the manufacturer's rated payload [kg], or None if the data have none.
         binding: ``"torque"`` or ``"rating"``: which of the two sets ``mass_kg``.
         joint: name of the joint whose torque binds ``torque_kg``, or None.
         time_s: where along the motion it binds [s], or None.
-        feasible_empty: whether the robot is within its torque limits with no payload.
+        feasible_empty: whether the robot is within its torque limits with no payload, as
+            the evaluation judges it (peaks refined between samples, to ``LIMIT_TOL``).
     """
 
     mass_kg: float
@@ -59,7 +60,8 @@ def max_payload(robot: Robot, task: Task, motor: bool = True) -> PayloadLimit:
                         use_motor).at(1.0) - empty
     limit = robot.effort_limits * task.limit_margin
     rated = robot.payload_kg
-    if np.any(np.abs(empty) > limit):
+    # the empty tool is held as the evaluation holds it: peaks refined between samples
+    if np.any(peak_ratios(motion.t, motion.segment, np.abs(empty) / limit)[0] > 1.0 + LIMIT_TOL):
         return PayloadLimit(0.0, 0.0, rated, "torque", None, None, False)
     with np.errstate(divide="ignore", invalid="ignore"):
         bound = np.where(np.abs(unit) > 1e-12, (limit - np.sign(unit) * empty) / np.abs(unit),
@@ -69,7 +71,8 @@ def max_payload(robot: Robot, task: Task, motor: bool = True) -> PayloadLimit:
         sample = int(np.argmin(bound[:, joint]))
         if not np.isfinite(bound[sample, joint]):
             continue
-        value = refine_least(motion.t, motion.segment, bound[:, joint], sample)
+        # >= 0: an empty tool on a limit (within LIMIT_TOL) has nothing to spare
+        value = max(refine_least(motion.t, motion.segment, bound[:, joint], sample), 0.0)
         if value < torque:
             torque, j, k = value, joint, sample
     joint, time = ((robot.joint_names[j], float(motion.t[k])) if np.isfinite(torque)
