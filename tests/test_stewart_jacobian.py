@@ -130,3 +130,84 @@ def test_nearest_singularity_along_a_motion():
 def test_unknown_form_raises():
     with pytest.raises(DynsimError, match="form"):
         jacobian(VIBRATION, np.zeros(6), "spatial")
+
+
+def test_one_ik_evaluation_gives_the_lengths_and_the_pose_rate_jacobian():
+    from dynsim.stewart.jacobian import lengths_and_jacobian
+
+    poses = random_poses(4, TABLE1, seed=3)
+    lengths, jac = lengths_and_jacobian(VIBRATION, poses)  # the default form
+    np.testing.assert_allclose(lengths, VIBRATION.leg_lengths(poses), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(jac, jacobian(VIBRATION, poses, "pose_rate"), rtol=0, atol=1e-15)
+
+
+def test_the_default_platform_load_is_the_wrench_of_the_leg_forces():
+    """Leg i pushes the platform with τ_i along its axis at its anchor: the load is the sum
+    of those forces and of their moments about the platform origin (base axes)."""
+    pose = np.array([0.03, -0.02, 0.05, 0.1, -0.05, 0.2])
+    tau = np.array([100.0, -50.0, 30.0, 80.0, -20.0, 60.0])
+    legs, arms, _ = VIBRATION.legs(pose[None])
+    force = tau[:, None] * legs[0] / np.linalg.norm(legs[0], axis=1)[:, None]
+    wrench = np.concatenate([force.sum(axis=0), np.cross(arms[0], force).sum(axis=0)])
+    np.testing.assert_allclose(platform_load(VIBRATION, pose, tau), wrench, rtol=1e-12)
+
+
+def test_rate_conversions_keep_any_leading_batch_shape():
+    poses = random_poses(6, TABLE1, seed=4).reshape(2, 3, 6)
+    rates = random_poses(6, TABLE1, seed=5).reshape(2, 3, 6)
+    twist = pose_rate_to_twist(poses, rates)
+    assert twist.shape == (2, 3, 6)
+    for i, j in np.ndindex(2, 3):
+        np.testing.assert_allclose(twist[i, j], pose_rate_to_twist(poses[i, j], rates[i, j]))
+    np.testing.assert_allclose(twist_to_pose_rate(poses, twist), rates, rtol=1e-12, atol=1e-15)
+
+
+def test_a_pitch_of_90_degrees_is_a_singularity_of_the_angles_not_of_the_platform():
+    """At pitch = π/2 the pose-rate Jacobian loses rank (the angle rates degenerate); the
+    measures are those of the twist Jacobian, which does not."""
+    lock = np.array([0.05, -0.02, 0.1, 0.2, np.pi / 2, -0.3])
+    assert np.linalg.matrix_rank(jacobian(HEXAPOD, lock, "pose_rate"), tol=1e-9) == 5
+    assert float(singularity_measures(HEXAPOD, lock).condition) < 100.0
+
+
+def test_the_measures_are_those_of_the_normalised_jacobian():
+    """cond = ‖J_n‖ ‖J_n⁻¹‖ for J_n = [J_v, J_ω / L]; with L scaled as the platform is, a
+    platform twice the size has the same measures."""
+    pose = np.array([0.1, -0.1, 0.2, 0.1, 0.0, -0.1])
+    for scale in (0.5, 2.0):
+        jn = jacobian(HEXAPOD, pose, "twist") / np.r_[np.ones(3), np.full(3, scale)]
+        cond = singularity_measures(HEXAPOD, pose, length_scale=scale)
+        assert cond.length_scale == scale
+        assert float(cond.condition) == pytest.approx(
+            np.linalg.norm(jn, 2) * np.linalg.norm(np.linalg.inv(jn), 2), rel=1e-10)
+        assert float(cond.inverse_condition) == pytest.approx(1 / float(cond.condition),
+                                                              rel=1e-12)
+    import dynsim
+
+    double = dynsim.StewartPlatform(2 * HEXAPOD.base_anchors, 2 * HEXAPOD.platform_anchors,
+                                    2 * HEXAPOD.home_height)
+    big = singularity_measures(double, np.r_[2 * pose[:3], pose[3:]], length_scale=2.0)
+    small = singularity_measures(HEXAPOD, pose, length_scale=1.0)
+    assert float(big.condition) == pytest.approx(float(small.condition), rel=1e-10)
+    assert float(big.det) == pytest.approx(float(small.det), rel=1e-10)
+
+
+def test_an_exact_singularity_has_infinite_condition_without_a_warning():
+    import warnings
+
+    flat = [0, 0, -HEXAPOD.home_height, 0, 0, 0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        cond = singularity_measures(HEXAPOD, flat)
+    assert float(cond.inverse_condition) == 0.0 and float(cond.condition) == np.inf
+
+
+def test_bad_input_is_named():
+    with pytest.raises(DynsimError, match=r"^pose: expected shape \(6,\) or \(T, 6\)"):
+        jacobian(VIBRATION, np.zeros(5))
+    with pytest.raises(DynsimError, match=r"one of pose_rate, twist, got 'spatial'$"):
+        jacobian(VIBRATION, np.zeros(6), "spatial")
+    flat = [0, 0, -HEXAPOD.home_height, 0, 0, 0]
+    with pytest.raises(DynsimError, match=r"^static_forces: the Jacobian is singular at the "
+                       r"pose$"):
+        static_forces(HEXAPOD, flat, [0, 0, -1.0, 0, 0, 0])
