@@ -102,6 +102,10 @@ def test_approach_reversed_is_one_half_turn(twist):
     p2 = p1 @ transform(rotx(np.pi) @ rotz(twist), [0.1, 0.0, -0.2])
     d = Drive(p1, p2)
     assert d.theta == np.pi and abs(d.phi) < 1e-12
+    assert -np.pi < d.psi <= np.pi  # the documented range, also where ψ = β/2 − π/2 = −π
+    # D = Rx(π) Rz(t) is the half turn about (cos t/2, −sin t/2, 0): k is that axis itself
+    np.testing.assert_allclose(d.axis, [np.cos(twist / 2), -np.sin(twist / 2), 0.0],
+                               atol=1e-12)
     assert np.abs(d.pose(1.0) - p2).max() < 1e-12
     rel = np.swapaxes(p1[:3, :3], 0, 1) @ d.pose(R_GRID)[:, :3, :3]
     assert np.abs(rel - rot_axis(d.axis, np.pi * R_GRID)).max() < 1e-12
@@ -138,6 +142,11 @@ def test_shapes_and_top_level_export():
     assert dynsim.drive_transform(p1, p2, 0.5).shape == (4, 4)
     d = dynsim.Drive(p1, p2)
     assert d.velocity(0.5).shape == (6,) and d.acceleration(R_GRID).shape == (41, 6)
+    assert d.acceleration(0.5).shape == (6,)
+    listed = dynsim.Drive(p1.tolist(), p2.tolist())  # stored as the validated arrays
+    for pose, given in ((listed.start, p1), (listed.end, p2)):
+        assert isinstance(pose, np.ndarray) and not pose.flags.writeable
+        np.testing.assert_array_equal(pose, given)
     assert d.relative(R_GRID).shape == (41, 4, 4)
     assert np.abs(p1 @ d.relative(1.0) - p2).max() < 1e-12
 
@@ -145,8 +154,10 @@ def test_shapes_and_top_level_export():
 @pytest.mark.parametrize("bad", [np.eye(3), np.full((4, 4), np.nan), np.diag([2.0, 1, 1, 1]),
                                  np.diag([-1.0, 1, 1, 1])])
 def test_rejects_non_rigid_poses(bad):
-    with pytest.raises(ShapeError, match="start_pose"):
+    with pytest.raises(ShapeError, match="^start_pose: expected a finite rigid"):
         Drive(bad, np.eye(4))
+    with pytest.raises(ShapeError, match="^end_pose: expected a finite rigid"):
+        Drive(np.eye(4), bad)
 
 
 def test_is_rigid_is_batched():
