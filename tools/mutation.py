@@ -56,7 +56,7 @@ MODULES: dict[str, list[str]] = {
     # motion: profiles, drive transform, Cartesian path, joint trajectory, summary
     "motion/profiles.py": ["test_profiles.py"],
     "motion/drive.py": ["test_drive.py"],
-    "motion/cartesian.py": ["test_cartesian.py"],
+    "motion/cartesian.py": ["test_cartesian*.py"],
     "motion/plan.py": ["test_plan.py"],
     "motion/summary.py": ["test_cli_motion.py"],
     "motion/*.py": ["test_profiles.py", "test_drive.py", "test_cartesian.py", "test_plan.py"],
