@@ -70,7 +70,7 @@ MODULES: dict[str, list[str]] = {
     "stewart/geometry.py": ["test_stewart_geometry.py", "test_stewart_jacobian.py"],
     "stewart/jacobian.py": ["test_stewart_jacobian.py"],
     "stewart/forward.py": ["test_stewart_forward*.py"],
-    "stewart/dynamics.py": ["test_stewart_dynamics.py"],
+    "stewart/dynamics.py": ["test_stewart_dynamics*.py", "test_stewart_pinocchio.py"],
     "stewart/leg_motion.py": ["test_stewart_dynamics.py", "test_stewart_geometry.py"],
     "stewart/spec_check.py": ["test_stewart_spec_check.py"],
     "stewart/spec_sheet.py": ["test_stewart_envelope.py"],
