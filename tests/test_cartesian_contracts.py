@@ -55,6 +55,17 @@ def test_the_period_is_split_into_the_fewest_equal_steps_of_at_most_5_ms(period,
         assert len(t) == n_out * parts + (k == 0)
 
 
+def test_a_move_shorter_than_the_period_is_one_output_step():
+    """1 mm at 100 m/s² takes 6.3 ms: at a 12 ms period, one output step (its end), split
+    into three evaluation steps, after the start."""
+    end = A.copy()
+    end[:3, 3] += [0.001, 0.0, 0.0]
+    path = cartesian_path(task_through(A, end, accel=100.0, sample_period=0.012))
+    assert 0.005 < path.duration < 0.012
+    t, out = _moving_grid(path, 0)
+    assert out.tolist() == [True, False, False, True] and t[-1] == path.duration
+
+
 def test_the_output_series_skips_the_switch_samples():
     """A phase switch adds two samples (one per one-sided acceleration), not output ones."""
     path = cartesian_path(SWINGS)
@@ -169,13 +180,13 @@ def test_a_move_too_short_to_sample_is_refused_naming_its_waypoint():
 
 
 def test_a_path_of_too_many_samples_is_refused_before_it_is_sampled():
-    """A 5e9 s dwell at 5 ms per sample: 1e12 samples, refused by the estimate (sampling
+    """A 1e8 s dwell at 5 ms per sample: 2e10 samples, refused by the estimate (sampling
     it would need terabytes)."""
-    task = task_through(A, B, dwell=np.array([0.0, 5e9]))
+    task = task_through(A, B, dwell=np.array([0.0, 1e8]))
     with pytest.raises(SpecError) as info:
         cartesian_path(task)
     assert str(info.value) == (
-        "cell.yaml: sample_period_s: the path lasts 5e+09 s: at 0.005 s per sample that is "
+        "cell.yaml: sample_period_s: the path lasts 1e+08 s: at 0.005 s per sample that is "
         "more than 2,000,000 samples (check the period, the accelerations, the dwells and "
         "the cycles)")
 

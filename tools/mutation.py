@@ -67,7 +67,8 @@ MODULES: dict[str, list[str]] = {
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_payload*.py"],
     # the platform: kinematics, dynamics, spec check
-    "stewart/geometry.py": ["test_stewart_geometry.py", "test_stewart_jacobian.py"],
+    "stewart/geometry.py": ["test_stewart_geometry*.py", "test_stewart_jacobian.py",
+                            "test_stewart_spec.py", "test_stewart_demand.py"],
     "stewart/jacobian.py": ["test_stewart_jacobian.py"],
     "stewart/forward.py": ["test_stewart_forward*.py"],
     "stewart/dynamics.py": ["test_stewart_dynamics*.py", "test_stewart_pinocchio.py"],
