@@ -48,17 +48,25 @@ MODULES: dict[str, list[str]] = {
     # serial arms: chain, hand kinematics, IK, Newton–Euler with the drive model
     "serial/chain.py": ["test_link_transforms.py", "test_random_dh.py", "test_urdf_chain.py",
                         "test_physics_serial*.py", "test_drive_model*.py"],
-    "serial/dynamics.py": ["test_random_dh.py", "test_crosscheck.py", "test_evaluation.py",
-                           "test_physics_serial*.py", "test_drive_model*.py"],
+    "serial/dynamics.py": ["test_dynamics*.py", "test_random_dh.py", "test_crosscheck.py",
+                           "test_evaluation.py", "test_physics_serial*.py",
+                           "test_drive_model*.py"],
+    "serial/_tape.py": ["test_dynamics.py", "test_random_dh.py", "test_crosscheck.py",
+                        "test_physics_serial*.py"],
     "serial/kinematics.py": ["test_link_transforms.py", "test_random_dh.py", "test_ik.py",
                              "test_physics_serial*.py"],
-    "serial/ik.py": ["test_ik.py"],
+    # inverse kinematics: the numerical solver and reach bound, the closed forms, DH tables
+    "serial/ik.py": ["test_ik*.py", "test_closed_form*.py", "test_follow*.py"],
+    "serial/closed_form.py": ["test_closed_form*.py", "test_ik*.py", "test_follow*.py"],
+    "serial/dh.py": ["test_closed_form*.py", "test_ik*.py"],
     # motion: profiles, drive transform, Cartesian path, joint trajectory, summary
     "motion/profiles.py": ["test_profiles.py"],
     "motion/drive.py": ["test_drive.py"],
     "motion/cartesian.py": ["test_cartesian.py"],
     "motion/plan.py": ["test_plan.py"],
     "motion/summary.py": ["test_cli_motion.py"],
+    "motion/follow.py": ["test_follow*.py", "test_plan.py", "test_redundant*.py"],
+    "motion/redundant.py": ["test_redundant*.py", "test_plan.py"],
     "motion/*.py": ["test_profiles.py", "test_drive.py", "test_cartesian.py", "test_plan.py"],
     # evaluation: cycle time, metrics, ranking, payload
     "evaluation/cycle_time.py": ["test_evaluation.py", "test_evaluation_edges*.py"],
