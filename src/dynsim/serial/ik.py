@@ -112,7 +112,8 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         guesses: starting joint vectors, (T, n).
         rest: preferred joint vectors for redundant arms, (T, n).
         max_iter: iteration cap.
-        tol: stop when every target's position [m] and rotation [rad] errors are below it.
+        tol: a target is done when its position [m] and rotation [rad] errors are below it
+            (:func:`converged`); the solve stops when every target is.
         max_step: largest joint change per iteration.
     """
     q = np.array(guesses, dtype=float)
@@ -127,7 +128,7 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         frames = joint_frames(chain, q[active])
         err_a = pose_error(flange_pose(chain, frames), targets[active])
         norms = np.linalg.norm(err_a, axis=1)
-        done = (np.abs(err_a[:, :3]).max(axis=1) < tol) & (np.abs(err_a[:, 3:]).max(axis=1) < tol)
+        done = converged(err_a, tol)
         idx = np.flatnonzero(active)
         active[idx[done]] = False
         if not active.any():
