@@ -223,10 +223,14 @@ def reach_sphere(chain: Chain) -> tuple[np.ndarray, float, np.ndarray]:
 
 def wrap_into_limits(q: np.ndarray, reference: np.ndarray, lower: np.ndarray,
                      upper: np.ndarray) -> np.ndarray:
-    """Shift revolute angles by 2πk to lie nearest ``reference`` within [lower, upper]."""
-    k = np.round((reference - q) / (2 * np.pi))
-    shifted = q + 2 * np.pi * k
-    for _ in range(2):  # pull back inside the limits if the nearest copy is outside
-        shifted = np.where(shifted > upper, shifted - 2 * np.pi, shifted)
-        shifted = np.where(shifted < lower, shifted + 2 * np.pi, shifted)
-    return shifted
+    """Shift revolute angles by 2πk to lie nearest ``reference`` within [lower, upper].
+
+    The copy nearest the reference; if that is outside the limits, the in-range copy next
+    to it (the nearest within the limits), however many turns away. An angle with no copy
+    in its range stays outside it.
+    """
+    turn = 2 * np.pi
+    shifted = q + turn * np.round((reference - q) / turn)
+    shifted = np.where(shifted > upper, shifted - turn * np.ceil((shifted - upper) / turn),
+                       shifted)
+    return np.where(shifted < lower, shifted + turn * np.ceil((lower - shifted) / turn), shifted)
