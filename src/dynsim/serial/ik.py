@@ -176,7 +176,7 @@ def closed_form_branches(spec, target: np.ndarray) -> np.ndarray:
     Returns:
         (k, 6) array, k <= 8 (empty if unreachable).
     """
-    q = ClosedForm(dh_from_spec(spec), "puma").solve(np.asarray(target, float)[None])[0]
+    q = ClosedForm(dh_from_spec(spec), "puma").solve(np.asarray(target)[None])[0]
     return q[~np.isnan(q).any(axis=1)]
 
 
