@@ -161,9 +161,11 @@ def _ur(t: DHTable, m: np.ndarray) -> np.ndarray:
     swing = np.arcsin(_boundary(s1 * offset / np.maximum(reach, 1e-300)))
     th1 = np.arctan2(p5[:, 1], p5[:, 0])[:, None] + np.stack([swing, np.pi - swing], -1)
     z1 = s1 * np.stack([np.sin(th1), -np.cos(th1), np.zeros_like(th1)], -1)  # (T, shoulder, 3)
-    # the flange axis against the parallel direction: z6 · z1 = −s4 s5 cos θ5
-    cos5 = np.clip(-s4 * s5 * np.einsum("ti,tsi->ts", z6, z1), -1.0, 1.0)
-    th5 = _SIGNS * np.arccos(cos5)[..., None]  # (T, shoulder, wrist)
+    # the flange axis against the parallel direction: z6 · z1 = −s4 s5 cos θ5 and
+    # |z6 × z1| = |sin θ5| (both, so that θ5 keeps every digit near 0 and π)
+    cos5 = -s4 * s5 * np.einsum("ti,tsi->ts", z6, z1)
+    th5 = _SIGNS * np.arctan2(np.linalg.norm(np.cross(z6[:, None], z1), axis=-1),
+                              cos5)[..., None]  # (T, shoulder, wrist)
     # the parallel direction in the flange frame: s4 (sin θ5 cos θ6, −sin θ5 sin θ6, ·)
     u = np.einsum("tij,tsi->tsj", rot, z1)[:, :, None, :]
     sin5 = np.sin(th5)
