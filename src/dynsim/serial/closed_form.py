@@ -14,8 +14,11 @@ as one array (T, 8, 6), NaN where a branch does not exist:
   up/down), the parallel direction seen from the flange fixes θ6, and θ2, θ3, θ4 are a
   planar three-link problem (elbow up/down).
 
-Angles are joint variables wrapped to [−π, π]; at a wrist singularity (sin θ5 = 0) the
-free sum or difference of the two wrist rolls is put into the last joint.
+Angles are joint variables wrapped to [−π, π]. At a wrist singularity (sin θ5 = 0) the
+PUMA form puts the free sum or difference of the two wrist rolls into θ6 (θ4 = 0); the UR
+form takes θ6 = 0 and solves θ2, θ3, θ4 for it, which reaches every such pose when
+a4 = d5 = 0 (a pure roll) but not always otherwise (a UR5 at θ5 = 0 exactly can be left
+without a branch although another θ6 reaches the pose).
 """
 
 from __future__ import annotations
@@ -126,7 +129,7 @@ def _puma(t: DHTable, m: np.ndarray) -> np.ndarray:
     l3, phi3 = np.hypot(a3, d4), np.arctan2(-s3 * d4, a3)
     y = (s1 * (pz - d[0]))[:, None]
     rad2 = px * px + py * py - h * h
-    x = _SIGNS * np.sqrt(np.where(rad2 < 0.0, np.nan, rad2))[:, None]  # (T, shoulder)
+    x = _SIGNS * np.sqrt(rad2)[:, None]  # (T, shoulder); NaN: the wrist inside the offset
     th1 = np.arctan2(py, px)[:, None] - np.arctan2(-s1 * h, x)
     cos_b = _boundary((x * x + y * y - a2 * a2 - l3 * l3) / (2 * a2 * l3))
     beta = _SIGNS * np.arccos(cos_b)[..., None]  # (T, shoulder, elbow)

@@ -64,26 +64,25 @@ class DHTable:
 
     def joint_parameters(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """DH θ and d [rad, m] at joint vectors q (..., n)."""
-        move = self.sign * np.asarray(q, dtype=float)
+        move = self.sign * np.asarray(q)
         theta = self.theta + np.where(self.prismatic, 0.0, move)
         return theta, self.d + np.where(self.prismatic, move, 0.0)
 
     def joint_variables(self, theta: np.ndarray) -> np.ndarray:
         """Joint angles q (..., n) [rad] of a revolute arm from DH angles θ (..., n)."""
-        return self.sign * (np.asarray(theta, dtype=float) - self.theta)
+        return self.sign * (np.asarray(theta) - self.theta)
 
     def link_transforms(self, q: np.ndarray) -> np.ndarray:
         """``A_1 … A_n`` at q (..., n): (..., n, 4, 4)."""
         theta, d = self.joint_parameters(q)
-        zeros = np.zeros_like(theta)
         screw = transform(rotz(theta), np.stack([self.a * np.cos(theta),
                                                  self.a * np.sin(theta), d], axis=-1))
-        return screw @ transform(rotx(self.alpha + zeros))
+        return screw @ transform(rotx(self.alpha))
 
     def forward(self, q: np.ndarray) -> np.ndarray:
         """Flange pose (..., 4, 4) in the robot base frame."""
         links = self.link_transforms(q)
-        out = np.broadcast_to(self.base, links.shape[:-3] + (4, 4))
+        out = self.base
         for k in range(self.dof):
             out = out @ links[..., k, :, :]
         return out @ self.tool
