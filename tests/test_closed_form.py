@@ -7,6 +7,7 @@ table has to be found from the joint axes alone; the oracle is forward kinematic
 
 import numpy as np
 import pytest
+from _arm_families import family_rows
 
 from dynsim.catalog import catalog
 from dynsim.serial.chain import Chain
@@ -51,19 +52,8 @@ def _disguised_chain(a, d, alpha, theta, rng) -> Chain:
 
 
 def _random_arm(family: str, rng) -> Chain:
-    right = rng.choice([-1.0, 1.0], 6) * np.pi / 2
     theta = rng.uniform(-np.pi, np.pi, 6)
-    length = lambda: rng.uniform(0.1, 0.5)  # noqa: E731
-    offset = lambda: rng.uniform(-0.2, 0.2)  # noqa: E731
-    if family == "puma":  # a1 = 0, α2 = 0, a4 = a5 = d5 = 0: parallel shoulder, spherical wrist
-        a = [0.0, length(), offset(), 0.0, 0.0, offset()]
-        d = [offset(), offset(), offset(), length(), 0.0, offset()]
-        alpha = [right[0], 0.0, right[2], right[3], right[4], rng.uniform(-np.pi, np.pi)]
-    else:  # a1 = 0, α2 = α3 = 0, a5 = 0: three parallel axes, no spherical wrist
-        a = [0.0, length(), length(), offset(), 0.0, offset()]
-        d = [offset(), offset(), offset(), offset(), offset(), offset()]
-        alpha = [right[0], 0.0, 0.0, right[3], right[4], rng.uniform(-np.pi, np.pi)]
-    return _disguised_chain(np.array(a), np.array(d), np.array(alpha), theta, rng)
+    return _disguised_chain(*family_rows(family, rng), theta, rng)
 
 
 def _wrapped(x: np.ndarray) -> np.ndarray:

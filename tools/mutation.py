@@ -58,7 +58,7 @@ MODULES: dict[str, list[str]] = {
     # inverse kinematics: the numerical solver and reach bound, the closed forms, DH tables
     "serial/ik.py": ["test_ik*.py", "test_closed_form*.py", "test_follow*.py"],
     "serial/closed_form.py": ["test_closed_form*.py", "test_ik*.py", "test_follow*.py"],
-    "serial/dh.py": ["test_closed_form*.py", "test_ik*.py"],
+    "serial/dh.py": ["test_dh*.py", "test_closed_form*.py", "test_ik*.py"],
     # motion: profiles, drive transform, Cartesian path, joint trajectory, summary
     "motion/profiles.py": ["test_profiles.py"],
     "motion/drive.py": ["test_drive.py"],
