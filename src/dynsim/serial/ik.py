@@ -112,7 +112,8 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         guesses: starting joint vectors, (T, n).
         rest: preferred joint vectors for redundant arms, (T, n).
         max_iter: iteration cap.
-        tol: stop when every target's position [m] and rotation [rad] errors are below it.
+        tol: a target is done when its position [m] and rotation [rad] errors are below it
+            (:func:`converged`); the solve stops when every target is.
         max_step: largest joint change per iteration.
     """
     q = np.array(guesses, dtype=float)
@@ -127,7 +128,7 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         frames = joint_frames(chain, q[active])
         err_a = pose_error(flange_pose(chain, frames), targets[active])
         norms = np.linalg.norm(err_a, axis=1)
-        done = (np.abs(err_a[:, :3]).max(axis=1) < tol) & (np.abs(err_a[:, 3:]).max(axis=1) < tol)
+        done = converged(err_a, tol)
         idx = np.flatnonzero(active)
         active[idx[done]] = False
         if not active.any():
@@ -175,7 +176,7 @@ def closed_form_branches(spec, target: np.ndarray) -> np.ndarray:
     Returns:
         (k, 6) array, k <= 8 (empty if unreachable).
     """
-    q = ClosedForm(dh_from_spec(spec), "puma").solve(np.asarray(target, float)[None])[0]
+    q = ClosedForm(dh_from_spec(spec), "puma").solve(np.asarray(target)[None])[0]
     return q[~np.isnan(q).any(axis=1)]
 
 
@@ -222,10 +223,14 @@ def reach_sphere(chain: Chain) -> tuple[np.ndarray, float, np.ndarray]:
 
 def wrap_into_limits(q: np.ndarray, reference: np.ndarray, lower: np.ndarray,
                      upper: np.ndarray) -> np.ndarray:
-    """Shift revolute angles by 2πk to lie nearest ``reference`` within [lower, upper]."""
-    k = np.round((reference - q) / (2 * np.pi))
-    shifted = q + 2 * np.pi * k
-    for _ in range(2):  # pull back inside the limits if the nearest copy is outside
-        shifted = np.where(shifted > upper, shifted - 2 * np.pi, shifted)
-        shifted = np.where(shifted < lower, shifted + 2 * np.pi, shifted)
-    return shifted
+    """Shift revolute angles by 2πk to lie nearest ``reference`` within [lower, upper].
+
+    The copy nearest the reference; if that is outside the limits, the in-range copy next
+    to it (the nearest within the limits), however many turns away. An angle with no copy
+    in its range stays outside it.
+    """
+    turn = 2 * np.pi
+    shifted = q + turn * np.round((reference - q) / turn)
+    shifted = np.where(shifted > upper, shifted - turn * np.ceil((shifted - upper) / turn),
+                       shifted)
+    return np.where(shifted < lower, shifted + turn * np.ceil((lower - shifted) / turn), shifted)
