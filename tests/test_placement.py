@@ -300,3 +300,22 @@ def test_the_screen_never_drops_a_base_the_evaluation_reaches(robot_by_name):
             assert scr.reachable[k], f"offset {offset}: reachable, screened unreachable"
             assert scr.least_cycle_time[k] <= ev.min_cycle_time_s  # whichever branch it took
     assert reached >= 5  # the UR5 reaches most of this region (the nominal base among them)
+
+
+def test_max_payload_where_the_search_put_the_robot(ur10_search):
+    from dataclasses import replace
+
+    robot, task, found = ur10_search
+    here = dynsim.max_payload(robot, task, base=found.base)
+    assert here.binding == "torque" or here.mass_kg == here.rated_kg
+    nominal = dynsim.max_payload(robot, task)
+    assert here.torque_kg != nominal.torque_kg  # another base, another limit
+    scale = here.torque_kg / task.payload_mass  # payload inertia scaled with the mass
+
+    def peak(factor):
+        heavier = replace(task, payload_mass=factor * here.torque_kg,
+                          payload_inertia=task.payload_inertia * scale * factor)
+        ev = evaluate(robot, heavier, base=found.base, optimal=False, collisions=False)
+        return float(np.max(ev.peak_torque_ratio))
+
+    assert peak(0.999) <= 1.0 < peak(1.001)  # the bound is that base's torque limit

@@ -40,8 +40,13 @@ class PayloadLimit:
     feasible_empty: bool
 
 
-def max_payload(robot: Robot, task: Task, motor: bool = True) -> PayloadLimit:
+def max_payload(robot: Robot, task: Task, motor: bool = True,
+                base: np.ndarray | None = None) -> PayloadLimit:
     """Largest payload mass for ``task`` (geometry of the task's payload, scaled in mass).
+
+    At ``base`` (the robot's 4×4 base pose in the cell; default: the task's base for it,
+    e.g. a placement's ``base`` to size the payload where ``compare`` put the robot), on the
+    IK branch the evaluation takes (:func:`~dynsim.evaluation.metrics.planned_motion`).
 
     Inverse dynamics is linear in the inertial parameters, so with τ₀ the torques with no
     payload and u the torques per kilogram of payload (same centre of mass, inertia scaled
@@ -52,7 +57,7 @@ def max_payload(robot: Robot, task: Task, motor: bool = True) -> PayloadLimit:
     and the rated payload. Torque limits are scaled by the task's ``limit_margin``.
     """
     use_motor = motor and robot.has_drive_model
-    motion, _ = planned_motion(robot, task)  # the branch the evaluation takes
+    motion, _ = planned_motion(robot, task, base)  # the branch the evaluation takes
     per_kg = task.payload_inertia / task.payload_mass if task.payload_mass > 0 else np.zeros(
         (3, 3))
     empty = torque_parts(robot, replace(motion, payload=None), use_motor).at(1.0)
