@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from dynsim.cli import main
+from dynsim.evaluation.metrics import evaluate
 from dynsim.motion.plan import plan
 from dynsim.motion.summary import motion_columns
 from dynsim.specs.task import load_task
@@ -27,12 +28,16 @@ def runs(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def expected(robot_by_name):
-    """name -> (robot, motion, hand torques, Pinocchio torques), planned in the test process."""
+    """name -> (robot, motion, hand torques, Pinocchio torques), planned in the test process.
+
+    The motion is the one ``compare --fixed-base`` evaluates (for the UR5 not the branch
+    nearest the seed: that one runs its upper arm through the table).
+    """
     task = load_task("default")
     result = {}
     for name in ROBOTS:
         robot = robot_by_name(name)
-        m = plan(robot, task)
+        m = evaluate(robot, task, base=task.base_for(name), optimal=False).motion
         kw = {"gravity": m.gravity, "payload": m.payload, "motor": robot.chain.has_motor_data}
         result[name] = (robot, m, robot.inverse_dynamics(m.q, m.qd, m.qdd, **kw),
                         robot.inverse_dynamics(m.q, m.qd, m.qdd, backend="pinocchio", **kw))
@@ -199,3 +204,14 @@ def test_motion_with_a_tool_drives_the_tcp(tmp_path, robot_by_name):
     tcp = robot.forward_kinematics(q) @ task.tool  # the written joints put the TCP ...
     np.testing.assert_allclose(tcp[[0, -1]], task.waypoints, atol=1e-9)  # ... at the waypoints
     assert np.abs(tcp[:, 0, 3] - 0.45).max() < 1e-9 and np.abs(tcp[:, 2, 3] - 0.05).max() < 1e-9
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_the_motion_is_the_one_compare_ranks_and_collision_free(name, runs, expected):
+    _, folder = runs[name]
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    assert summary["collisions"] == [] and summary["min_clearance_m"] > 0
+    if name == "ur5":  # its nearest branch collides: the file holds the other one
+        robot, motion, _, _ = expected[name]
+        nearest = plan(robot, load_task("default"))
+        assert np.abs(nearest.q[0] - motion.q[0]).max() > 0.5

@@ -3,8 +3,10 @@
 ROBOT is a catalog name, an arm .yaml or a .urdf; TASK a bundled task name or a task .yaml.
 DIR receives, all or nothing: motion.csv (t, q, q̇, q̈, τ per joint, units in the column
 names), summary.json (peaks against the limits, conditioning, hand-vs-Pinocchio torque
-error) and, unless --no-plots, the figures of paper 1 as PNG and animation.html (the robot
-doing the task in 3-D, a self-contained page).
+error, collisions and clearance) and, unless --no-plots, the figures of paper 1 as PNG and
+animation.html (the robot doing the task in 3-D, a self-contained page). The motion is
+the one `dynsim compare --fixed-base` evaluates: on the IK branch nearest mid-range, or
+the nearest collision-free one where that one collides.
 """
 
 from __future__ import annotations
@@ -34,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="torques written to motion.csv (the other one is the cross-check)")
     p.add_argument("--rigid", action="store_true",
                    help="rigid bodies only (ignore motor inertia and friction data)")
-    p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    p.add_argument("--no-plots", action="store_true",
+                   help="skip the PNG figures and animation.html")
     add_catalog_option(p)
     p.set_defaults(func=_motion)
 
@@ -42,8 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _motion(args: argparse.Namespace) -> int:
     from dynsim._io import atomic_directory, to_json
     from dynsim.catalog import catalog
+    from dynsim.evaluation.metrics import planned_motion
     from dynsim.geometry.animation import write_animation
-    from dynsim.motion.plan import plan
     from dynsim.motion.summary import motion_csv, motion_summary
     from dynsim.serial.robot import load_robot
     from dynsim.specs.task import load_task
@@ -52,7 +55,7 @@ def _motion(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     task = load_task(args.task)
     task.check_bases(set(catalog()) | {robot.name})
-    motion = plan(robot, task)
+    motion, check = planned_motion(robot, task)  # the branch compare evaluates
     state = (motion.q, motion.qd, motion.qdd)
     motor = robot.has_drive_model and not args.rigid  # the same default as compare
     torques = {b: robot.inverse_dynamics(*state, backend=b, gravity=motion.gravity,
@@ -63,6 +66,8 @@ def _motion(args: argparse.Namespace) -> int:
     summary = motion_summary(robot, motion, tau, reference, backend=args.backend, motor=motor)
     summary["robot_source"], summary["task_source"] = str(args.robot), str(args.task)
     summary["tool"] = task.tool_dict()
+    summary["collisions"] = [c["message"] for c in check.reasons()]
+    summary["min_clearance_m"] = check.min_clearance_m
     with atomic_directory(args.out) as tmp:
         (tmp / "motion.csv").write_text(motion_csv(robot, motion, tau), encoding="utf-8")
         (tmp / "summary.json").write_text(to_json(summary), encoding="utf-8")
@@ -118,4 +123,8 @@ def _print_summary(summary: dict, out: Path) -> None:
     check = summary["torque_cross_check"]
     print(f"{summary['torque_backend']} vs {check['reference']} torques: max relative error "
           f"{check['max_rel_error']:.2e} ({check['max_abs_error']:.2e} abs)")
+    for text in summary["collisions"]:
+        print(f"COLLISION: {text}")
+    if not summary["collisions"] and summary["min_clearance_m"] is not None:
+        print(f"collision-free, closest approach {summary['min_clearance_m'] * 1e3:.1f} mm")
     print(f"wrote {out}")
