@@ -197,3 +197,18 @@ def test_the_path_starts_on_the_branch_of_any_seed(robot_by_name, branches_task)
     for seed in robot.ik_solutions(pose, robot.mid_range):
         motion = dynsim.plan(robot, branches_task, seed=seed)
         np.testing.assert_allclose(motion.q[0], seed, atol=1e-12)
+
+
+def test_reasons_no_timing_cures_come_first(robot_by_name):
+    """A robot infeasible at any speed is headlined by a reason that holds at any speed."""
+    from dynsim.evaluation.metrics import SPEED_DEPENDENT, evaluate
+
+    task = dynsim.load_task("default")
+    region = task.placement_for("kinova_gen2")  # where compare puts it: it reaches the path
+    base = region.base(task.base_for("kinova_gen2"), np.array([0.15, 0.15, 0.0, 0.0]))
+    ev = evaluate(robot_by_name("kinova_gen2"), task, base=base, optimal=False)
+    kinds = [r.kind for r in ev.reasons]
+    assert ev.min_cycle_time_s is None and any(k in SPEED_DEPENDENT for k in kinds)
+    assert kinds[0] not in SPEED_DEPENDENT
+    cured = [k in SPEED_DEPENDENT for k in kinds]
+    assert cured == sorted(cured)  # every uncurable reason before every speed or torque one

@@ -60,7 +60,7 @@ class Evaluation:
         robot: robot name.
         task: task name.
         feasible: True if the robot does the task as specified (timing included).
-        reasons: why not, each with where it occurs.
+        reasons: why not, each with where it occurs; those no timing cures first.
         nominal_cycle_time_s: the task's cycle time as specified [s].
         min_cycle_time_s: fastest cycle time within every torque and speed limit [s]
             (dwells kept): the time-optimal traversal of the planned joint path, or None if
@@ -272,6 +272,8 @@ def evaluate(robot: Robot, task: Task, motor: bool = True, base: np.ndarray | No
     margin = np.minimum(motion.q - lo, hi - motion.q)[:, finite] / (hi - lo)[finite]
     # a cycle time exists only if no reason holds at every timing (payload, collision, ...)
     untrusted = any(r.kind not in SPEED_DEPENDENT for r in reasons)
+    # the reasons no timing cures first (they decide the verdict), each kind worst first
+    reasons.sort(key=lambda r: r.kind in SPEED_DEPENDENT)
     scaled = None if untrusted else _cycle_time(motion, bound)
     scaled_binding = None if bound.joint < 0 else f"{names[bound.joint]} {bound.limit}"
     best, binding, method = scaled, scaled_binding, None if scaled is None else "scaled"
