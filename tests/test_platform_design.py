@@ -111,6 +111,7 @@ def test_the_search_is_the_same_on_dask_for_a_seed():
     (["hexapod", "vibration_table1", "--bounds", "height=1:2"], "unknown variable 'height'"),
     (["hexapod", "vibration_table1", "--bounds", "home_height_m=2:1"], "lower <= upper"),
     (["hexapod", "vibration_table1", "--bounds", "home_height_m"], "expected NAME=LO:HI"),
+    (["hexapod", "vibration_table1", "--bounds", "base_radius_m=-1:0"], "must be > 0"),
     (["hexapod", "table9"], "unknown requirement sheet 'table9'"),
 ])
 def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, message):
@@ -118,3 +119,24 @@ def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, message):
     err = capsys.readouterr().err
     assert code == 2 and message in err and err.count("\n") == 1
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("command", [["design", "hexapod", "vibration_table1"],
+                                     ["compare", "vibration_table1"]])
+def test_a_foreign_output_folder_is_refused_before_any_work(capsys, tmp_path, monkeypatch,
+                                                            command):
+    import importlib
+
+    def never(*args, **kwargs):
+        raise AssertionError("computed before checking --out")
+
+    monkeypatch.setattr(importlib.import_module("dynsim.platforms.design"), "design", never)
+    monkeypatch.setattr(importlib.import_module("dynsim.platforms.compare"),
+                        "compare_platforms", never)
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    assert main(["platform", *command, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "notes.txt" in err and err.count("\n") == 1
+    assert (out / "notes.txt").read_text() == "mine"

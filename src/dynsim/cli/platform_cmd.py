@@ -375,6 +375,7 @@ def _compare(args: argparse.Namespace) -> int:
     from dynsim.platforms.report import write_comparison
     from dynsim.specs.requirements import load_requirements
 
+    check_out(args.out)  # bad input first: nothing is computed for an unwritable --out
     sheet = load_requirements(args.sheet)
     criterion_key(args.criterion)  # a bad criterion fails before the work
 
@@ -443,6 +444,7 @@ def _design(args: argparse.Namespace) -> int:
             raise DynsimError(f"--{name} must be >= 1")
     if args.polish < 0:
         raise DynsimError("--polish must be >= 0")
+    check_out(args.out)  # bad input first: nothing is computed for an unwritable --out
 
     def progress(text: str) -> None:
         print(text, file=sys.stderr, flush=True)

@@ -193,7 +193,7 @@ def parse_bounds(fam: Family, bounds: Mapping[str, object] | None) -> dict[str, 
     ``bounds`` maps a variable name to ``[lower, upper]`` or to one number (fixed).
 
     Raises:
-        DynsimError: an unknown name, or not lower <= upper.
+        DynsimError: an unknown name, not lower <= upper, or a lower bound <= 0.
     """
     out = {v.name: (v.lower, v.upper) for v in fam.variables}
     for name, value in (bounds or {}).items():
@@ -209,6 +209,9 @@ def parse_bounds(fam: Family, bounds: Mapping[str, object] | None) -> dict[str, 
         if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
             raise DynsimError(f"{fam.name}: bounds of {name} need lower <= upper, "
                               f"got {value!r}")
+        if lo <= 0.0:  # every variable of a family is a radius, height, offset or angle
+            raise DynsimError(f"{fam.name}: bounds of {name} must be > 0 (a size or angle "
+                              f"of the layout), got {value!r}")
         out[name] = (lo, hi)
     return out
 
