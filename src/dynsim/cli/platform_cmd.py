@@ -318,9 +318,11 @@ def _envelope(args: argparse.Namespace) -> int:
     for j, axis in enumerate(AXES):
         counts = {name: int((env.regime[j] == k).sum()) for k, name in enumerate(REGIMES)}
         k = int(np.argmax(env.acceleration[j]))
-        lines.append(f"{axis:>5}: peak acceleration {env.acceleration[j, k]:.4g} at "
+        unit = "m/s²" if j < 3 else "rad/s²"
+        lines.append(f"{axis:>5}: peak acceleration {env.acceleration[j, k]:.4g} {unit} at "
                      f"{env.frequencies[k]:.3g} Hz; limited by "
-                     + ", ".join(f"{n} ({c})" for n, c in counts.items() if c))
+                     + ", ".join(f"{n} at {c} of {len(env.frequencies)} frequencies"
+                                 for n, c in counts.items() if c))
     lines.append(f"wrote {Path(args.out)}")
     _emit(args, data, lines)
     return 0
