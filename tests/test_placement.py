@@ -102,14 +102,19 @@ def test_grid_covers_the_region_and_its_corners():
 # -- the screen ----------------------------------------------------------------------------------
 def test_the_screen_starts_on_the_plans_branch(robot_by_name):
     task = load_task("default")
-    for name in ("ur10", "puma560"):
+    for name in ("ur10", "puma560", "panda", "kinova_gen2"):  # closed forms and numerical IK
         robot = robot_by_name(name)
         region = task.placement_for(name)
         bases = region.base(task.base_for(name), pl.grid(region, (2, 2, 1, 1)))
         poses = np.linalg.inv(bases) @ task.waypoints[0]
         starts, _ = sc.start_solutions(robot, poses)
         for pose, found in zip(poses, starts, strict=True):
-            assert np.allclose(found[0], robot.ik_solutions(pose)[0], atol=1e-9)
+            try:
+                expected = robot.ik_solutions(pose)
+            except dynsim.UnreachableError:  # then the screen finds none either
+                assert len(found) == 0
+                continue
+            assert np.allclose(found, expected, atol=1e-9)  # the same, in the same order
 
 
 def test_screen_verdicts_agree_with_full_evaluations(robot_by_name):

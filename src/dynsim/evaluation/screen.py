@@ -186,15 +186,17 @@ def start_solutions(robot: Robot, poses: np.ndarray, tol: float = 1e-10
     """IK solutions within limits of flange poses (C, 4, 4), nearest mid-range first.
 
     The numerical solver runs from mid-range and the seeded random starts of
-    :meth:`Robot.ik_solutions` (its first attempt), for every pose in one batched solve;
-    PUMA-type arms use the closed form through :meth:`Robot.ik_solutions` itself.
+    :meth:`Robot.ik_solutions` (its first attempt), for every pose in one batched solve,
+    each revolute joint taken at its copy (2π apart) nearest mid-range, as
+    :meth:`Robot.ik_solutions` takes it; arms with a closed form (PUMA and UR types) use
+    :meth:`Robot.ik_solutions` itself.
 
     Returns:
         Per pose its distinct solutions (k, n) (k = 0: none found), and the smallest
         remaining pose error [m + rad] of each pose's attempts, (C,).
     """
     count, n = len(poses), robot.dof
-    if ik.puma_type(robot.spec):
+    if robot.closed_form is not None:
         out, err = [], np.zeros(count)
         for c, pose in enumerate(poses):
             try:
@@ -203,25 +205,46 @@ def start_solutions(robot: Robot, poses: np.ndarray, tol: float = 1e-10
                 out.append(np.zeros((0, n)))
                 err[c] = (exc.position_error or 0.0) + (exc.orientation_error or 0.0)
         return out, err
-    guesses = np.vstack([robot.mid_range,
-                         robot.random_configurations(IK_RESTARTS, seed=IK_RESTARTS)])
-    res = robot.solve_ik(np.repeat(poses, len(guesses), axis=0), np.tile(guesses, (count, 1)),
-                         rest=np.tile(robot.mid_range, (count * len(guesses), 1)))
-    ok = res.converged(tol).reshape(count, -1)
-    q = res.q.reshape(count, len(guesses), n)
-    err = (res.position_error + res.orientation_error).reshape(count, -1).min(axis=1)
+    q, ok, err = _numerical_starts(robot, poses, IK_RESTARTS, tol)
+    again = np.flatnonzero(~ok.any(axis=1))  # as ik_solutions: a wider search where none
+    if len(again):
+        q2, ok2, err2 = _numerical_starts(robot, poses[again], 8 * IK_RESTARTS, tol)
+        q, ok = list(q), list(ok)
+        for i, c in enumerate(again):
+            q[c], ok[c], err[c] = q2[i], ok2[i], min(err[c], err2[i])
     lo, hi = robot.lower_limits, robot.upper_limits
     scale = np.where(np.isfinite(hi - lo), hi - lo, 2 * np.pi)
     out = []
+    turns = ~robot.prismatic  # a revolute joint's copies 2π apart: the nearest mid-range
     for c in range(count):
-        x = q[c, ok[c]]
+        x = q[c][ok[c]]
+        x[:, turns] = ik.wrap_into_limits(x[:, turns], robot.mid_range[turns], lo[turns],
+                                          hi[turns])
         x = x[np.argsort((((x - robot.mid_range) / scale) ** 2).sum(axis=1), kind="stable")]
         kept: list[np.ndarray] = []
         for y in x:
             if all(np.abs(y - z).max() > 1e-6 for z in kept):
                 kept.append(y)
         out.append(np.array(kept).reshape(-1, n))
-    return out, np.where(ok.any(axis=1), 0.0, err)
+    return out, np.where([o.any() for o in ok], 0.0, err)
+
+
+def _numerical_starts(robot: Robot, poses: np.ndarray, restarts: int, tol: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Damped least squares from mid-range and ``restarts`` random starts, all poses at once.
+
+    The starts are seeded as :meth:`Robot.ik_solutions` seeds them.
+
+    Returns:
+        (solutions (C, G, n), converged (C, G), least pose error [m + rad] per pose (C,)).
+    """
+    count = len(poses)
+    guesses = np.vstack([robot.mid_range, robot.random_configurations(restarts, seed=restarts)])
+    res = robot.solve_ik(np.repeat(poses, len(guesses), axis=0), np.tile(guesses, (count, 1)),
+                         rest=np.tile(robot.mid_range, (count * len(guesses), 1)))
+    ok = res.converged(tol).reshape(count, -1)
+    err = (res.position_error + res.orientation_error).reshape(count, -1).min(axis=1)
+    return res.q.reshape(count, len(guesses), robot.dof), ok, err
 
 
 def _speed_bound_cycle(robot: Robot, task: Task, coarse: CoarsePath, q: np.ndarray,
