@@ -62,13 +62,18 @@ def test_the_closed_form_includes_friction_by_default_as_actuator_forces_does():
 
 
 def test_a_leg_of_one_body_matches_pinocchio():
-    """No lower body (a massless cylinder), only the piston: both paths agree."""
+    """No lower body (a massless cylinder), only the piston: both paths agree, with and
+    without friction."""
     piston_only = dataclasses.replace(VIBRATION, lower_leg=None)
     x, xd, xdd = random_states(4, seed=7)
     closed = actuator_forces(piston_only, x, xd, xdd)
     pin = actuator_forces(piston_only, x, xd, xdd, backend="pinocchio")
     np.testing.assert_allclose(closed, pin, rtol=1e-9, atol=1e-6)
     assert not np.allclose(closed, actuator_forces(VIBRATION, x, xd, xdd))
+    no_friction = [actuator_forces(piston_only, x, xd, xdd, backend=b, friction=False)
+                   for b in ("closed_form", "pinocchio")]
+    np.testing.assert_allclose(*no_friction, rtol=1e-9, atol=1e-6)
+    assert not np.allclose(no_friction[0], closed)
 
 
 def test_the_energy_of_one_state_is_a_pair_of_numbers():
