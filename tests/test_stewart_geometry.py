@@ -121,34 +121,158 @@ def _good() -> dict:
             "home_height": 1.0}
 
 
-@pytest.mark.parametrize(("change", "field", "words"), [
-    ({"base_anchors": np.zeros((5, 3))}, "base_anchors", "shape"),
-    ({"platform_anchors": np.zeros((6, 2))}, "platform_anchors", "shape"),
-    ({"base_anchors": np.full((6, 3), np.nan)}, "base_anchors", "finite"),
-    ({"base_anchors": "abc"}, "base_anchors", "numbers"),
-    ({"home_height": 0.0}, "home_height", "> 0"),
-    ({"home_height": np.inf}, "home_height", "finite"),
-    ({"stroke": (1.5, 1.0)}, "stroke", "min_length < max_length"),
-    ({"stroke": (0.1, 0.2)}, "stroke", "outside"),
-    ({"stroke": (1.0,)}, "stroke", "min_length, max_length"),
-    ({"stroke": (np.ones(5), 2.0)}, "stroke", "6 numbers"),
-    ({"base_joint_limit": -0.1}, "base_joint_limit", "> 0"),
-    ({"platform_joint_limit": 4.0}, "platform_joint_limit", "π"),
-    ({"platform_mass": 0.0}, "platform_mass", "> 0"),
-    ({"platform_com": [0, 0]}, "platform_com", "shape"),
-    ({"platform_inertia": np.diag([1.0, 1.0, 3.0])}, "platform_inertia", "triangle"),
-    ({"platform_inertia": [[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]}, "platform_inertia",
-     "symmetric"),
-    ({"lower_leg": "heavy"}, "lower_leg", "LegBody"),
-    ({"viscous_friction": -1.0}, "viscous_friction", ">= 0"),
+def _adjacent_anchors_coincide():
+    base = np.array(_good()["base_anchors"])
+    base[3] = base[2]
+    return base
+
+
+def _zero_leg_at_home():
+    good = _good()
+    base = np.array(good["base_anchors"])
+    base[2] = good["platform_anchors"][2] + [0, 0, 1.0]
+    return base
+
+
+_INERTIA = np.diag([9.0, 11.0, 17.0])
+
+
+@pytest.mark.parametrize(("change", "field", "problem"), [
+    ({"base_anchors": np.zeros((5, 3))}, "base_anchors", "expected shape (6, 3), got (5, 3)"),
+    ({"platform_anchors": np.zeros((6, 2))}, "platform_anchors",
+     "expected shape (6, 3), got (6, 2)"),
+    ({"base_anchors": np.full((6, 3), np.nan)}, "base_anchors", "expected finite numbers"),
+    ({"base_anchors": "abc"}, "base_anchors", "expected numbers of shape (6, 3)"),
+    ({"base_anchors": _adjacent_anchors_coincide()}, "base_anchors",
+     "anchors 2 and 3 coincide"),
+    ({"home_height": 0.0}, "home_height", "must be > 0, got 0"),
+    ({"home_height": np.inf}, "home_height", "expected finite numbers"),
+    ({"base_anchors": _zero_leg_at_home()}, "home_height", "leg 2 has zero length at home"),
+    ({"stroke": (1.5, 1.0)}, "stroke", "need 0 < min_length < max_length per leg"),
+    ({"stroke": (0.0, 2.0)}, "stroke", "need 0 < min_length < max_length per leg"),
+    ({"stroke": (1.2, 1.2)}, "stroke", "need 0 < min_length < max_length per leg"),
+    ({"stroke": (0.1, 0.2)}, "stroke", "leg 0 length at home 1.12314 m is outside [0.1, 0.2] m"),
+    ({"stroke": (1.0,)}, "stroke", "expected (min_length, max_length) [m]"),
+    ({"stroke": (np.ones(5), 2.0)}, "stroke",
+     "each bound must be a number or 6 numbers, got shape (5,)"),
+    ({"stroke": ("a", 2.0)}, "stroke", "expected numbers of shape ()"),
+    ({"base_joint_limit": -0.1}, "base_joint_limit", "must be > 0, got -0.1"),
+    ({"platform_joint_limit": 4.0}, "platform_joint_limit", "must be <= π rad, got 4"),
+    ({"platform_mass": 0.0}, "platform_mass", "must be > 0, got 0"),
+    ({"platform_com": [0, 0]}, "platform_com", "expected shape (3,), got (2,)"),
+    ({"platform_inertia": np.eye(2)}, "platform_inertia", "expected shape (3, 3), got (2, 2)"),
+    ({"platform_inertia": np.diag([1.0, 1.0, 3.0])}, "platform_inertia",
+     "inertia violates the triangle inequality: principal moments 1, 1, 3 (largest must be "
+     "<= sum of the others)"),
+    # off by 1e-9 kg·m²: far more than rounding (a relative 1e-12 is allowed)
+    ({"platform_inertia": _INERTIA + np.diag([1e-9, 0.0], 1)}, "platform_inertia",
+     "inertia must be symmetric"),
+    ({"lower_leg": {"mass": 1}}, "lower_leg", "expected a LegBody, got dict"),
+    ({"upper_leg": "heavy"}, "upper_leg", "expected a LegBody, got str"),
+    ({"viscous_friction": -1.0}, "viscous_friction", "must be >= 0, got -1"),
+    ({"joint_friction": -1.0}, "joint_friction", "must be >= 0, got -1"),
+    ({"leg_stiffness": np.ones(5)}, "leg_stiffness",
+     "expected one number or 6 [N/m], got shape (5,)"),
+    ({"leg_stiffness": 0.0}, "leg_stiffness", "must be > 0 [N/m]"),
+    ({"leg_stiffness": [1e6] * 5 + [-1.0]}, "leg_stiffness", "must be > 0 [N/m]"),
+    ({"leg_stiffness": [np.nan] * 6}, "leg_stiffness", "expected finite numbers"),
+    ({"name": "", "home_height": -1.0}, "home_height", "must be > 0, got -1"),
 ])
-def test_bad_platform_raises_one_line_spec_error(change, field, words):
-    kwargs = _good() | change
+def test_bad_platform_raises_one_line_spec_error_naming_it_and_the_field(change, field,
+                                                                         problem):
+    kwargs = _good() | {"name": "rig"} | change
     with pytest.raises(SpecError) as info:
         StewartPlatform(**kwargs)
-    assert info.value.field == field
-    assert words in str(info.value)
-    assert "\n" not in str(info.value)
+    owner = kwargs["name"] or "StewartPlatform"
+    assert (info.value.source, info.value.field) == (owner, field)
+    assert str(info.value) == f"{owner}: {field}: {problem}"
+
+
+def test_limits_on_their_boundary_and_data_within_rounding_are_accepted():
+    """A joint cone of π, a stiffness under 1 N/m, an inertia symmetric to a relative
+    1e-13 (as written out and read back) are valid."""
+    tilt = _INERTIA + np.diag([1e-13 * 17.0, 0.0], 1)
+    p = StewartPlatform(**_good(), base_joint_limit=np.pi, platform_inertia=tilt,
+                        leg_stiffness=0.5)
+    assert p.base_joint_limit == np.pi and np.all(p.leg_stiffness == 0.5)
+
+
+def test_the_platform_keeps_its_validated_read_only_values():
+    good = _good()
+    p = StewartPlatform(good["base_anchors"].tolist(), good["platform_anchors"].tolist(), 1,
+                        stroke=(0.5, 3.0), platform_mass=250, platform_com=[0, 0, 0.1],
+                        platform_inertia=_INERTIA.tolist(), leg_stiffness=4e6,
+                        sources=["a paper"], assumptions=["a guess"])
+    for value in (p.base_anchors, p.platform_anchors, p.stroke, p.platform_com,
+                  p.platform_inertia, p.leg_stiffness, p.neutral_lengths, p.home_axes):
+        assert isinstance(value, np.ndarray) and value.dtype == float
+        assert not value.flags.writeable
+    assert type(p.home_height) is float and type(p.platform_mass) is float
+    assert p.leg_stiffness.shape == (6,) and p.stroke.shape == (2, 6)
+    assert (p.sources, p.assumptions) == (("a paper",), ("a guess",))
+
+
+@pytest.mark.parametrize(("args", "problem"), [
+    ((-1.0, 0.3, 0.5, 0.02), "mass: must be > 0, got -1"),
+    ((1.0, -0.3, 0.5, 0.02), "com_from_joint: must be >= 0, got -0.3"),
+    ((1.0, 0.3, -0.5, 0.02), "inertia_transverse: must be >= 0, got -0.5"),
+    ((1.0, 0.3, 0.5, -0.02), "inertia_axial: must be >= 0, got -0.02"),
+    ((1.0, 0.3, 0.1, 0.5), "inertia_axial: inertia violates the triangle inequality: "
+     "principal moments 0.1, 0.1, 0.5 (largest must be <= sum of the others)"),
+    ((1.0, np.nan, 0.1, 0.05), "com_from_joint: expected finite numbers"),
+])
+def test_a_bad_leg_body_is_named(args, problem):
+    with pytest.raises(SpecError) as info:
+        LegBody(*args)
+    assert str(info.value) == f"LegBody: {problem}"
+
+
+def test_a_leg_body_may_be_a_point_or_a_thin_rod_and_keeps_floats():
+    point = LegBody(2, 0, 0, 0)  # a point mass at its joint
+    assert all(type(v) is float and v == w for v, w in zip(
+        (point.mass, point.com_from_joint, point.inertia_transverse, point.inertia_axial),
+        (2.0, 0.0, 0.0, 0.0), strict=True))
+    rod = LegBody(1.0, 0.5, 0.02, 0.0)  # no inertia about its own axis
+    np.testing.assert_array_equal(np.diag(rod.inertia), [0.0, 0.02, 0.02])
+
+
+def test_first_violation_is_the_earliest_sample_then_the_first_reason():
+    def hits(*where):
+        mask = np.zeros((6, 6), dtype=bool)
+        for t, leg in where:
+            mask[t, leg] = True
+        return mask
+
+    from dynsim.stewart.geometry import first_violation
+
+    assert first_violation({"stroke": hits(), "base joint limit": hits()}) is None
+    assert first_violation({"stroke": hits((3, 1)), "base joint limit": hits((4, 0))}) == \
+        (3, 1, "stroke")
+    assert first_violation({"stroke": hits((3, 5)), "base joint limit": hits((2, 4))}) == \
+        (2, 4, "base joint limit")
+    assert first_violation({"stroke": hits((3, 5)), "base joint limit": hits((4, 0))}) == \
+        (3, 5, "stroke")
+    # at one sample the first reason in the mapping wins, whatever the legs
+    assert first_violation({"stroke": hits((2, 3)), "base joint limit": hits((2, 1))}) == \
+        (2, 3, "stroke")
+
+
+def test_convex_area_is_that_of_the_convex_hull():
+    from scipy.spatial import ConvexHull
+
+    from dynsim.stewart.geometry import convex_area
+
+    rng = np.random.default_rng(11)
+    for n in (3, 7, 40):
+        points = rng.normal(size=(n, 2))
+        assert convex_area(points) == pytest.approx(ConvexHull(points).volume, rel=1e-12)
+    assert convex_area([[0.0, 0.0], [1.0, 1.0]]) == 0.0
+
+
+def test_the_lower_stroke_end_is_inside_and_just_below_it_is_not():
+    lo = VIBRATION.stroke[0]
+    assert not VIBRATION.outside_stroke(lo).any()
+    assert VIBRATION.outside_stroke(lo - 1e-9).all()
 
 
 def test_coincident_anchors_are_rejected():
@@ -189,5 +313,5 @@ def test_leg_body_validates_itself():
 @pytest.mark.parametrize("pose", [np.zeros(5), np.zeros((2, 7)), np.zeros((2, 2, 6)),
                                   [0, 0, np.nan, 0, 0, 0]])
 def test_bad_pose_raises_shape_error(pose):
-    with pytest.raises(ShapeError, match="pose"):
+    with pytest.raises(ShapeError, match="^pose: expected"):
         VIBRATION.leg_lengths(pose)
