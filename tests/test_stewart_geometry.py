@@ -164,9 +164,10 @@ _INERTIA = np.diag([9.0, 11.0, 17.0])
     ({"platform_inertia": np.diag([1.0, 1.0, 3.0])}, "platform_inertia",
      "inertia violates the triangle inequality: principal moments 1, 1, 3 (largest must be "
      "<= sum of the others)"),
-    # off by 1e-9 kg·m²: far more than rounding (a relative 1e-12 is allowed)
-    ({"platform_inertia": _INERTIA + np.diag([1e-9, 0.0], 1)}, "platform_inertia",
-     "inertia must be symmetric"),
+    # products of inertia 1e-9 kg·m² apart: far more than rounding (a relative 1e-12 is
+    # allowed), though within the 1e-9 relative that realisability checks
+    ({"platform_inertia": _INERTIA + [[0, 0.4, 0], [0.4 + 1e-9, 0, 0], [0, 0, 0]]},
+     "platform_inertia", "inertia must be symmetric"),
     ({"lower_leg": {"mass": 1}}, "lower_leg", "expected a LegBody, got dict"),
     ({"upper_leg": "heavy"}, "upper_leg", "expected a LegBody, got str"),
     ({"viscous_friction": -1.0}, "viscous_friction", "must be >= 0, got -1"),
