@@ -167,13 +167,18 @@ def test_a_malformed_path_is_refused_naming_what_is_wrong():
         path.in_frame(np.diag([2.0, 1, 1, 1]))
 
 
+def _refusal(task: Task) -> str:
+    """The message of the SpecError that sampling ``task`` raises."""
+    with pytest.raises(SpecError) as info:
+        cartesian_path(task)
+    return str(info.value)
+
+
 def test_a_move_too_short_to_sample_is_refused_naming_its_waypoint():
     near = A.copy()
     near[:3, 3] += [1e-10, 0.0, 0.0]  # 0.1 nm at 1e12 m/s²: a move of 2e-11 s
     task = task_through(A, near, B, speed=1e6, accel=1e12)
-    with pytest.raises(SpecError) as info:
-        cartesian_path(task)
-    assert str(info.value) == (
+    assert _refusal(task) == (
         "cell.yaml: waypoints[1]: the move there takes 2e-11 s, too short to sample at "
         "t = 0 s; expected a speed_m_s and accel_m_s2 (and angular limits) that make each "
         "move last a measurable time")
@@ -183,9 +188,7 @@ def test_a_path_of_too_many_samples_is_refused_before_it_is_sampled():
     """A 1e8 s dwell at 5 ms per sample: 2e10 samples, refused by the estimate (sampling
     it would need terabytes)."""
     task = task_through(A, B, dwell=np.array([0.0, 1e8]))
-    with pytest.raises(SpecError) as info:
-        cartesian_path(task)
-    assert str(info.value) == (
+    assert _refusal(task) == (
         "cell.yaml: sample_period_s: the path lasts 1e+08 s: at 0.005 s per sample that is "
         "more than 2,000,000 samples (check the period, the accelerations, the dwells and "
         "the cycles)")
@@ -193,7 +196,5 @@ def test_a_path_of_too_many_samples_is_refused_before_it_is_sampled():
 
 def test_too_many_waypoint_visits_are_refused_naming_the_cycles():
     task = task_through(A, B, cycles=1_000_001)  # 2,000,002 visits
-    with pytest.raises(SpecError) as info:
-        cartesian_path(task)
-    assert str(info.value) == ("cell.yaml: cycles: 1000001 cycles of 2 waypoints: at most "
-                               "2,000,000 samples are allowed")
+    assert _refusal(task) == ("cell.yaml: cycles: 1000001 cycles of 2 waypoints: at most "
+                              "2,000,000 samples are allowed")
