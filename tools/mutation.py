@@ -61,7 +61,8 @@ MODULES: dict[str, list[str]] = {
     "motion/summary.py": ["test_cli_motion.py"],
     "motion/*.py": ["test_profiles.py", "test_drive.py", "test_cartesian.py", "test_plan.py"],
     # evaluation: cycle time, metrics, ranking, payload
-    "evaluation/cycle_time.py": ["test_evaluation.py", "test_evaluation_edges*.py"],
+    "evaluation/cycle_time.py": ["test_evaluation.py", "test_evaluation_edges*.py",
+                                 "test_cycle_time*.py"],
     "evaluation/metrics.py": ["test_evaluation.py", "test_evaluation_edges*.py"],
     "evaluation/ranking.py": ["test_ranking.py", "test_evaluation_edges*.py"],
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
