@@ -16,6 +16,12 @@ from dynsim.serial import ik
 from dynsim.serial.robot import Robot
 from dynsim.spatial import wrap_angle
 
+#: Pose error [m, rad] a joint path's samples are accepted within (:func:`ik.converged`).
+PATH_TOL = 1e-10
+
+#: IK solutions of the first pose that start a branch, nearest the seed first [-].
+MAX_BRANCHES = 8
+
 #: Time between the samples solved one after the other to keep the IK branch [s].
 KNOT_SPACING_S = 0.05
 
@@ -31,7 +37,7 @@ MAX_KNOT_DEVIATION = 0.2
 
 
 def follow_path(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
-                tol: float = 1e-10, max_branches: int = 8,
+                tol: float = PATH_TOL, max_branches: int = MAX_BRANCHES,
                 knot_spacing: float = KNOT_SPACING_S) -> np.ndarray:
     """Joint vectors (T, n) for flange poses (T, 4, 4) on one continuous IK branch.
 
@@ -45,7 +51,7 @@ def follow_path(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
 
 
 def path_branches(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
-                  tol: float = 1e-10, max_branches: int = 8,
+                  tol: float = PATH_TOL, max_branches: int = MAX_BRANCHES,
                   knot_spacing: float = KNOT_SPACING_S) -> Iterator[np.ndarray]:
     """Every continuous IK branch (T, n) through flange poses (T, 4, 4), nearest ``seed`` first.
 
@@ -84,7 +90,7 @@ def path_branches(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
 
 
 def start_branches(robot: Robot, pose: np.ndarray, time: float, seed=None,
-                   tol: float = 1e-10) -> np.ndarray:
+                   tol: float = PATH_TOL) -> np.ndarray:
     """The IK solutions (k, n) of the path's first pose, nearest ``seed`` first.
 
     Raises:

@@ -28,7 +28,7 @@ from numpy.polynomial import chebyshev
 from dynsim.errors import UnreachableError
 from dynsim.motion.cartesian import CartesianPath
 from dynsim.motion.drive import Drive
-from dynsim.motion.follow import screen_reach, start_branches, unreachable
+from dynsim.motion.follow import MAX_BRANCHES, PATH_TOL, screen_reach, start_branches, unreachable
 from dynsim.serial import ik
 from dynsim.serial.robot import Robot
 
@@ -52,21 +52,22 @@ ITERATIONS = 40
 #: Change of the nodes [rad | m] below which the iteration has settled.
 SETTLED = 1e-12
 
-#: Halvings of a window before the path is declared impossible to follow there [-].
+#: Halvings of a window before it is stepped through sample by sample instead [-].
 SPLITS = 4
 
 #: Newton steps onto the commanded pose per sample [-].
 NEWTON_STEPS = 6
 
 
-def follow_redundant(robot: Robot, path: CartesianPath, seed=None, max_branches: int = 8,
-                     tol: float = 1e-10) -> np.ndarray:
+def follow_redundant(robot: Robot, path: CartesianPath, seed=None,
+                     max_branches: int = MAX_BRANCHES, tol: float = PATH_TOL) -> np.ndarray:
     """Joint path (T, n) of a redundant arm: the first of :func:`redundant_branches`."""
     return next(redundant_branches(robot, path, seed, max_branches, tol))
 
 
-def redundant_branches(robot: Robot, path: CartesianPath, seed=None, max_branches: int = 8,
-                       tol: float = 1e-10) -> Iterator[np.ndarray]:
+def redundant_branches(robot: Robot, path: CartesianPath, seed=None,
+                       max_branches: int = MAX_BRANCHES,
+                       tol: float = PATH_TOL) -> Iterator[np.ndarray]:
     """Joint paths (T, n) of a redundant arm from each IK start it can be integrated from.
 
     The IK solutions of the first pose (up to ``max_branches``, nearest ``seed`` first) are
@@ -87,7 +88,7 @@ def redundant_branches(robot: Robot, path: CartesianPath, seed=None, max_branche
         try:
             q = integrate_redundant(robot, path, start, tol)
         except _LimitReached as err:  # another start may keep clear of the limit
-            if failure is None or (err.time or 0.0) > (failure.time or 0.0):
+            if failure is None or err.time > failure.time:  # (a limit is met at some time)
                 failure = err
             continue
         found = True
@@ -97,7 +98,7 @@ def redundant_branches(robot: Robot, path: CartesianPath, seed=None, max_branche
 
 
 def integrate_redundant(robot: Robot, path: CartesianPath, start: np.ndarray,
-                        tol: float = 1e-10) -> np.ndarray:
+                        tol: float = PATH_TOL) -> np.ndarray:
     """Joint path (T, n) of a redundant arm as the integral of its path derivative.
 
     ``dq/dr = J⁺X′ + N k (q_start − q)`` per segment (see the module docstring), from
@@ -109,9 +110,8 @@ def integrate_redundant(robot: Robot, path: CartesianPath, start: np.ndarray,
             its pose; with the time and the remaining error.
     """
     count, n = len(path.t), robot.dof
-    q = np.empty((count, n))
+    q = np.empty((count, n))  # every sample lies on a segment or its dwell
     here = np.asarray(start, float)
-    q[0] = here
     for k, drive in enumerate(path.drives):
         on = np.flatnonzero((path.segment == k) & ~path.at_rest)
         if len(on):
@@ -246,11 +246,10 @@ def _onto_path(robot: Robot, path: CartesianPath, on: np.ndarray, q: np.ndarray,
     bad = np.abs(err).max(axis=1) >= tol
     if not bad.any():
         return q
-    first = int(todo[np.argmax(bad)])
-    e = err[np.argmax(bad)]
-    res = ik.IKResult(q[first][None], np.array([np.linalg.norm(e[:3])]),
-                      np.array([np.linalg.norm(e[3:])]), NEWTON_STEPS)
-    unreachable(robot, path.t[on[first]], poses[first], res)
+    k = int(np.argmax(bad))
+    first = int(todo[k])
+    unreachable(robot, path.t[on[first]], poses[first],
+                ik.IKResult.of(q[first][None], err[k][None], NEWTON_STEPS))
 
 
 def _within_limits(robot: Robot, path: CartesianPath, on: np.ndarray, q: np.ndarray) -> None:

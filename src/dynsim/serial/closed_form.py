@@ -180,7 +180,9 @@ def _ur(t: DHTable, m: np.ndarray) -> np.ndarray:
     wrist = _link(th5, d[4], a[4], alpha[4]) @ _link(th6, d[5], 0.0, 0.0)  # A5 A6
     m14 = shoulder[:, :, None] @ inverse(wrist)  # = A2 A3 A4
     rot14 = m14[..., :3, :3]
-    p3 = m14[..., :3, 3] - d[3] * np.array([0.0, 0.0, 1.0]) - a[3] * rot14[..., :, 0]
+    # the origin of DH frame 3 in frame 1: A4's offset d4 runs along the parallel axes, out
+    # of the plane of the three-link problem, so only a4 enters it
+    p3 = m14[..., :2, 3] - a[3] * rot14[..., :2, 0]
     x, y = p3[..., 0, None], p3[..., 1, None]
     a2, a3 = a[1], a[2]
     th3 = _SIGNS * np.arccos(_boundary((x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3)))

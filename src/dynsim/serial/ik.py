@@ -95,6 +95,18 @@ class IKResult:
         """True where both errors are below ``tol``, (T,) (see :func:`converged`)."""
         return within(self.position_error, self.orientation_error, tol)
 
+    @classmethod
+    def of(cls, q: np.ndarray, errors: np.ndarray, iterations: int) -> IKResult:
+        """The result of joint vectors q (T, n) whose flanges miss by ``errors`` (T, 6).
+
+        Args:
+            q: joint vectors, (T, n).
+            errors: their pose errors [Δp; Δθ] (:func:`pose_error`), (T, 6).
+            iterations: iterations used.
+        """
+        return cls(q, np.linalg.norm(errors[:, :3], axis=1), np.linalg.norm(errors[:, 3:], axis=1),
+                   iterations)
+
 
 def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.ndarray | None = None,
           max_iter: int = 60, tol: float = TOLERANCE, max_step: float = 0.5) -> IKResult:
@@ -150,9 +162,7 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         size = np.abs(step).max(axis=1, keepdims=True)
         step = step * np.minimum(1.0, max_step / np.maximum(size, 1e-300))
         q[idx[keep]] = np.clip(q[idx[keep]] + step, lower, upper)
-    final = pose_error(flange_pose(chain, joint_frames(chain, q)), targets)
-    return IKResult(q, np.linalg.norm(final[:, :3], axis=1), np.linalg.norm(final[:, 3:], axis=1),
-                    used)
+    return IKResult.of(q, pose_error(flange_pose(chain, joint_frames(chain, q)), targets), used)
 
 
 # ---------------------------------------------------------------------------------------------
