@@ -139,10 +139,15 @@ def test_an_unreachable_pose_has_no_branch_and_no_warning():
     rng = np.random.default_rng(17)
     for family in ("puma", "ur"):
         table = _table(family, rng)
-        far = table.base @ transform(np.eye(3), [5.0, 0.0, 0.0])
+        poses = [table.base @ transform(np.eye(3), [5.0, 0.0, 0.0])]  # far beyond reach
+        if family == "puma":  # the wrist centre on axis 1, inside the shoulder offset
+            assert abs(table.d[1] + table.d[2]) > 0.01
+            last = transform(rotx(table.alpha[5]), [table.a[5], 0.0, 0.0])  # Tx a6 · Rx α6
+            wrist = transform(np.eye(3), [0.0, 0.0, 0.3 + table.d[5]])
+            poses.append(table.base @ wrist @ last @ table.tool)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            branches = ClosedForm(table, family).solve(far[None])
+            branches = ClosedForm(table, family).solve(np.array(poses))
         assert np.isnan(branches).all()
 
 

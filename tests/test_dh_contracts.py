@@ -34,9 +34,18 @@ def _reproduces(chain, table, count=30):
     np.testing.assert_allclose(table.forward(q[0]), forward_kinematics(chain, q[0]), atol=1e-12)
 
 
+def _rigid(pose):
+    np.testing.assert_allclose(pose[:3, :3] @ pose[:3, :3].T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(pose[:3, :3]) == pytest.approx(1.0, abs=1e-12)
+
+
 def test_a_one_joint_chain_has_a_table():
-    chain = _chain([transform(rot_axis([1.0, 0.0, 0.0], 0.3), [0.1, 0.2, 0.3])], [[0, 1, 0]])
-    _reproduces(chain, dh_table(chain))
+    axis = np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])  # no x is obvious
+    chain = _chain([transform(rot_axis([1.0, 0.0, 0.0], 0.3), [0.1, 0.2, 0.3])], [axis])
+    table = dh_table(chain)
+    _reproduces(chain, table)
+    _rigid(table.base)  # DH frame 0 is a frame
+    _rigid(table.tool)
 
 
 def test_coincident_axes_keep_the_previous_x():

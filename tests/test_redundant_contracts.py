@@ -1,0 +1,163 @@
+"""Contracts of the redundant-arm path: the fallbacks give the same law, failures say where.
+
+The oracles: the joint path integrated with the default settings (windows halved until
+Picard settles, or stepped sample by sample, must give the same law to their own
+accuracy); the commanded poses (forward kinematics); the same path integrated with the
+joint limits lifted (it shows when and where a joint first leaves its range); and each
+start integrated on its own (which carry through, and how far the others get).
+"""
+
+import warnings
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import dynsim
+from dynsim.errors import UnreachableError
+from dynsim.motion import redundant
+from dynsim.motion.cartesian import cartesian_path
+from dynsim.spatial import pose_to_matrix
+
+
+@pytest.fixture(scope="module")
+def handover(robot_by_name):
+    """A path on which some IK starts run into a joint limit (see test_redundant.py)."""
+    robot = robot_by_name("panda")
+    task = dynsim.load_task("one_way")
+    base = pose_to_matrix([0.1081, -0.016, -0.0102], [0.0, 0.0, np.radians(13.209)])
+    return robot, cartesian_path(task).in_frame(base)
+
+
+def _outcome(robot, path, start):
+    """The joint path, or the UnreachableError, of one start integrated on its own."""
+    try:
+        return redundant.integrate_redundant(robot, path, start)
+    except UnreachableError as err:
+        return err
+
+
+@pytest.fixture(scope="module")
+def outcomes(handover):
+    """Every IK start of the first pose (nearest mid-range first) and its outcome."""
+    robot, path = handover
+    starts = robot.ik_solutions(path.poses[0])
+    return starts, [_outcome(robot, path, s) for s in starts]
+
+
+def test_halving_windows_until_picard_settles_changes_nothing(handover, outcomes,
+                                                              monkeypatch):
+    # 10 iterations per window are too few for whole segments: they are halved, some of
+    # them all the SPLITS = 4 times allowed, and nothing is left to the sample-by-sample steps
+    robot, path = handover
+    start, q_ref = next((s, q) for s, q in zip(*outcomes, strict=True)
+                        if not isinstance(q, UnreachableError))
+    monkeypatch.setattr(redundant, "ITERATIONS", 10)
+    q = redundant.integrate_redundant(robot, path, start)
+    assert np.abs(q - q_ref).max() < 1e-10
+
+
+def test_stepping_sample_by_sample_follows_the_same_law(handover, outcomes, monkeypatch):
+    """Where Picard never settles, Heun steps (each put onto its pose) take over: the same
+    path to their second-order accuracy, on the commanded poses, still at rest in dwells."""
+    robot, path = handover
+    start, q_ref = next((s, q) for s, q in zip(*outcomes, strict=True)
+                        if not isinstance(q, UnreachableError))
+    monkeypatch.setattr(redundant, "ITERATIONS", 1)  # no window settles
+    monkeypatch.setattr(redundant, "SPLITS", 2)  # quarters, each stepped through to its end
+    q = redundant.integrate_redundant(robot, path, start)
+    assert np.abs(q - q_ref).max() < 5e-5
+    np.testing.assert_allclose(robot.forward_kinematics(q), path.poses, atol=1e-10)
+    rest = np.flatnonzero(path.at_rest)
+    assert len(rest) and np.all(q[rest] == q[rest - 1])
+
+
+def test_a_joint_limit_is_reported_where_the_joint_first_leaves_its_range(handover, outcomes):
+    robot, path = handover
+    free = robot.with_limits(lower=np.full(7, -10.0), upper=np.full(7, 10.0))
+    failing = [s for s, q in zip(*outcomes, strict=True) if isinstance(q, UnreachableError)]
+    joints_seen = set()
+    for start in failing[:1] + failing[-1:]:  # they leave by different joints
+        with pytest.raises(UnreachableError) as err:
+            redundant.integrate_redundant(robot, path, start)
+        q = redundant.integrate_redundant(free, path, start)
+        outside = (q < robot.lower_limits) | (q > robot.upper_limits)
+        k = int(np.argmax(outside.any(axis=1)))
+        joint = robot.joint_names[int(np.argmax(outside[k]))]
+        joints_seen.add(joint)
+        assert err.value.time == path.t[k]
+        np.testing.assert_array_equal(err.value.pose, path.poses[k])
+        assert str(err.value) == (
+            f"panda: following the path, joint {joint} reaches its limit at t = {path.t[k]:.3f}"
+            " s (redundancy resolved by minimum-norm rates pulled toward the start "
+            "configuration)")
+    assert len(joints_seen) == 2
+
+
+def test_every_branch_is_yielded_and_only_the_first_max_branches_are_tried(handover, outcomes):
+    robot, path = handover
+    starts, results = outcomes
+    assert len(starts) > 8
+    carried = [s for s, q in zip(starts[:8], results[:8], strict=True)
+               if not isinstance(q, UnreachableError)]
+    assert 0 < len(carried) < 8
+    branches = list(redundant.redundant_branches(robot, path))  # no error once one carried
+    assert len(branches) == len(carried)  # 8 starts at most, by default
+    for q, start in zip(branches, carried, strict=True):
+        np.testing.assert_allclose(q[0], start, rtol=0, atol=1e-12)
+
+
+def test_a_seed_chooses_the_start(handover, outcomes):
+    robot, path = handover
+    last = next(s for s, q in list(zip(*outcomes, strict=True))[::-1]
+                if not isinstance(q, UnreachableError))
+    q = redundant.follow_redundant(robot, path, seed=last)
+    np.testing.assert_allclose(q[0], last, atol=1e-9)
+
+
+@pytest.mark.parametrize("count", [1, 3])
+def test_when_no_start_carries_through_the_farthest_failure_is_raised(handover, outcomes,
+                                                                      count):
+    robot, path = handover
+    seed = outcomes[0][12]  # the three starts nearest it fail, the first one latest
+    starts = robot.ik_solutions(path.poses[0], seed=seed)[:count]
+    failures = [_outcome(robot, path, s) for s in starts]
+    assert all(isinstance(f, UnreachableError) for f in failures)
+    times = [f.time for f in failures]
+    assert count == 1 or max(times) not in times[1:]
+    with pytest.raises(UnreachableError, match="reaches its limit") as err:
+        redundant.follow_redundant(robot, path, seed=seed, max_branches=count)
+    assert err.value.time == max(times)
+
+
+@pytest.mark.parametrize(("position", "message"), [
+    ([0.0, 0.0, -0.3], "no joint vector within limits reaches the pose"),  # in the sphere
+    ([0.0, 0.0, 1.2], "leaves the arm's reach"),  # beyond it
+])
+def test_a_first_pose_out_of_reach_is_refused_at_the_start(handover, position, message):
+    robot, path = handover
+    poses = path.poses.copy()
+    poses[0] = pose_to_matrix(position, [np.pi, 0.0, 0.0])
+    with pytest.raises(UnreachableError, match=message) as err:
+        redundant.follow_redundant(robot, replace(path, poses=poses))
+    assert "at the start of the path, t = 0.000 s" in str(err.value)
+    assert err.value.time == 0.0
+
+
+def test_a_path_that_leaves_the_reach_later_is_refused_before_integrating(handover):
+    robot, path = handover
+    poses = path.poses.copy()
+    k = len(poses) // 2
+    poses[k:, :3, 3] += [0.0, 0.0, 1.5]  # the second half lifted out of reach
+    with pytest.raises(UnreachableError, match="leaves the arm's reach by t = ") as err:
+        redundant.follow_redundant(robot, replace(path, poses=poses))
+    assert err.value.time == path.t[k]
+
+
+def test_leaving_the_workspace_raises_without_numerical_warnings(robot_by_name):
+    task = dynsim.load_task("default")
+    path = cartesian_path(task).in_frame(task.base_for("xarm7"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UnreachableError, match="leaves the reachable workspace"):
+            redundant.follow_redundant(robot_by_name("xarm7"), path)
