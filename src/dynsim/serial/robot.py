@@ -281,16 +281,19 @@ class Robot:
         lo, hi = self.lower_limits, self.upper_limits
         if self.closed_form is not None:
             q = self.closed_form.solve(pose[None])[0]
-            q = ik.wrap_into_limits(q[~np.isnan(q).any(axis=1)], seed, lo, hi)
-            ok = np.all((q >= lo) & (q <= hi), axis=1)
+            q = q[~np.isnan(q).any(axis=1)]
+            ok = np.ones(len(q), dtype=bool)
         else:
             for attempt in (restarts, 8 * restarts):  # a wider search only if the first fails
                 guesses = np.vstack([seed, self.random_configurations(attempt, seed=attempt)])
                 res = self.solve_ik(np.broadcast_to(pose, (len(guesses), 4, 4)), guesses,
                                     rest=np.broadcast_to(seed, guesses.shape))
-                q, ok = res.q, res.converged(tol)
+                q, ok = res.q.copy(), res.converged(tol)
                 if ok.any():
                     break
+        turns = ~self.prismatic  # of a revolute joint's copies 2π apart, the nearest the seed
+        q[:, turns] = ik.wrap_into_limits(q[:, turns], seed[turns], lo[turns], hi[turns])
+        ok &= np.all((q >= lo) & (q <= hi), axis=1)
         if len(q):  # every branch checked by FK, whichever solver produced it
             ok &= ik.converged(ik.pose_error(self.forward_kinematics(q), pose), tol)
         if not np.any(ok):
