@@ -9,6 +9,7 @@ configuration and is tight where the bound is exact; the wrapped angle is the in
 copy nearest the reference (found by enumerating copies).
 """
 
+import copy
 from dataclasses import replace
 
 import numpy as np
@@ -373,3 +374,18 @@ def test_a_seed_in_unwrapped_angles_still_finds_the_pose(robot_by_name):
     assert np.all(sol >= robot.lower_limits) and np.all(sol <= robot.upper_limits)
     np.testing.assert_allclose(robot.forward_kinematics(sol), robot.forward_kinematics(q),
                                atol=1e-10)
+
+
+def test_numerical_solutions_are_the_nearest_copies_as_the_closed_forms_are(robot_by_name):
+    """Without its closed form a UR5 (joints of ±2π) finds the same solutions in the same
+    order: each joint on the copy nearest the seed within its limits, copies merged."""
+    robot = robot_by_name("ur5")
+    numerical = copy.copy(robot)
+    numerical.__dict__["closed_form"] = None
+    pose = np.array([[0.0, 0.0, 1.0, 0.35], [0.0, -1.0, 0.0, -0.35], [1.0, 0.0, 0.0, 0.25],
+                     [0.0, 0.0, 0.0, 1.0]])  # a reachable pose, tool pointing along x
+    for seed in (None, robot.mid_range + 1.0):
+        exact = robot.ik_solutions(pose, seed=seed)
+        found = numerical.ik_solutions(pose, seed=seed)
+        assert len(exact) == 8
+        np.testing.assert_allclose(found, exact, atol=1e-9)

@@ -1,0 +1,199 @@
+"""Contracts of path following: every branch, continuity, turns, limits, where a path ends.
+
+The second opinion for the closed-form follower is the knot follower (damped least squares,
+the same arm without its closed form) and back; the oracles of where a path ends are the
+same path followed without the limit (the first sample beyond it) and the reach sphere;
+an error's message states the numbers the error carries.
+"""
+
+import copy
+import re
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import dynsim
+from dynsim.errors import UnreachableError
+from dynsim.motion.cartesian import cartesian_path
+from dynsim.motion.follow import MAX_KNOT_DEVIATION, follow_path, path_branches
+from dynsim.serial.robot import Robot
+from dynsim.spatial import rotx, rotz, transform
+
+
+def _without_closed_form(robot):
+    numerical = copy.copy(robot)
+    numerical.__dict__["closed_form"] = None
+    return numerical
+
+
+@pytest.fixture(scope="module")
+def one_way(robot_by_name):
+    robot = robot_by_name("ur5")
+    task = dynsim.load_task("one_way")
+    return robot, cartesian_path(task).in_frame(task.base_for("ur5"))
+
+
+@pytest.mark.parametrize("name", ["ur5", "kinova_gen2"])
+def test_the_knot_follower_finds_every_closed_form_branch_in_the_same_order(robot_by_name,
+                                                                            name):
+    robot = robot_by_name(name)
+    task = dynsim.load_task("one_way")
+    path = cartesian_path(task).in_frame(task.base_for(name))
+    exact = list(path_branches(robot, path.poses, path.t))
+    knots = list(path_branches(_without_closed_form(robot), path.poses, path.t))
+    assert len(exact) > 1
+    # the same branches in the same order (Kinova's unlimited joints give the knot follower
+    # a start at +π beside the one at −π, equally near the seed: one more branch)
+    at = [next(i for i, b in enumerate(knots) if np.abs(b - a).max() < 1e-9) for a in exact]
+    assert at == sorted(at) and len(knots) <= len(exact) + (name == "kinova_gen2")
+    for a in exact:
+        np.testing.assert_allclose(robot.forward_kinematics(a), path.poses, atol=1e-10)
+
+
+@pytest.mark.parametrize("spacing", [0.005, 0.5, 2.0])
+def test_the_knot_spacing_does_not_change_the_path(one_way, spacing):
+    # 0.5 s: no quick coarse pass; 2 s: knots too sparse to pin the branch, followed again
+    robot, path = one_way
+    exact = follow_path(robot, path.poses, path.t)
+    q = follow_path(_without_closed_form(robot), path.poses, path.t, knot_spacing=spacing)
+    np.testing.assert_allclose(q, exact, atol=1e-9)
+
+
+def _turning(robot, q0, turn, count=200):
+    """Flange poses turning by ``turn`` [rad] about the flange's z from FK(q0), over 1 s."""
+    start = robot.forward_kinematics(q0)
+    poses = start @ transform(rotz(np.linspace(0.0, turn, count)))
+    return poses, np.linspace(0.0, 1.0, count)
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_joint_turning_through_pi_stays_continuous(robot_by_name, closed):
+    robot = robot_by_name("ur5")
+    q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 2.5])
+    poses, t = _turning(robot, q0, 1.5)  # joint 6 from 2.5 rad through π to 4.0 rad
+    arm = robot if closed else _without_closed_form(robot)
+    q = follow_path(arm, poses, t, seed=q0)
+    np.testing.assert_allclose(q[0], q0, atol=1e-9)
+    assert np.abs(np.diff(q, axis=0)).max() < 0.05
+    assert q[-1, 5] == pytest.approx(4.0, abs=1e-9)
+    np.testing.assert_allclose(robot.forward_kinematics(q), poses, atol=1e-10)
+
+
+@pytest.mark.parametrize(("turn", "shift"), [(2.0, -2 * np.pi), (-2.0, 0.0)])
+def test_a_joint_that_would_leave_its_range_takes_the_copy_a_turn_away(robot_by_name, turn,
+                                                                       shift):
+    """Joint 6 of a UR5 spans ±2π: starting at 5 rad, a path turning it by +2 rad fits only
+    one turn lower; turning it by −2 rad, the copy nearest the seed is kept."""
+    robot = robot_by_name("ur5")
+    q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 5.0])
+    poses, t = _turning(robot, q0, turn)
+    q = follow_path(robot, poses, t, seed=q0)
+    assert q[0, 5] == pytest.approx(5.0 + shift, abs=1e-9)
+    np.testing.assert_allclose(q[0, :5], q0[:5], atol=1e-9)
+    assert np.all((q >= robot.lower_limits) & (q <= robot.upper_limits))
+    assert np.abs(np.diff(q, axis=0)).max() < 0.05
+    np.testing.assert_allclose(robot.forward_kinematics(q), poses, atol=1e-10)
+
+
+def _message_numbers(err):
+    """(time [s], flange position [m], position error [m], rotation error [°]) in a message."""
+    m = re.search(r"at t = ([\d.]+) s \(flange at \[([-\d., ]+)\] m in the base frame; best IK "
+                  r"within the joint limits is off by ([\d.e+-]+) m, ([\d.e+-]+)°\)", str(err))
+    assert m, str(err)
+    return (float(m[1]), [float(x) for x in m[2].split(",")], float(m[3]), float(m[4]))
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_joint_limit_ends_the_branch_where_the_joint_first_leaves_its_range(robot_by_name,
+                                                                            closed):
+    robot = robot_by_name("ur5")
+    q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 0.5])
+    poses, t = _turning(robot, q0, 1.0)
+    free = follow_path(robot, poses, t, seed=q0)  # joint 6 from 0.5 to 1.5 rad
+    lower, upper = robot.lower_limits.copy(), robot.upper_limits.copy()
+    lower[5], upper[5] = -1.0, 1.0  # less than a turn: no copy of the path fits
+    limited = robot.with_limits(lower=lower, upper=upper)
+    arm = limited if closed else _without_closed_form(limited)
+    with pytest.raises(UnreachableError) as err:
+        follow_path(arm, poses, t, seed=q0, max_branches=1)
+    k = int(np.argmax(free[:, 5] > 1.0))  # the first sample beyond the limit
+    tol = 0.0 if closed else 0.05 + 1e-9  # the knot follower stops at the next knot
+    assert t[k] - 1e-12 <= err.value.time <= t[k] + tol
+    time, flange, position, degrees = _message_numbers(err.value)
+    assert time == pytest.approx(err.value.time, abs=5e-4)
+    index = int(np.argmin(np.abs(t - err.value.time)))
+    np.testing.assert_allclose(flange, poses[index, :3, 3], atol=5e-4)
+    np.testing.assert_allclose(err.value.pose, poses[index])
+    assert err.value.position_error > 0 or err.value.orientation_error > 0
+    assert position == pytest.approx(err.value.position_error, rel=5e-3)
+    assert degrees == pytest.approx(np.degrees(err.value.orientation_error), rel=5e-3)
+
+
+def test_a_nearly_ideal_arm_is_polished_onto_its_poses(robot_by_name, one_way):
+    """Axes 1e-11 rad off square: still a UR-type closed form (to 1e-10), whose residuals
+    Gauss–Newton steps remove."""
+    robot, path = one_way
+    origins = robot.chain.origins.copy()
+    origins[3] = origins[3] @ transform(rotx(1e-11))
+    bent = Robot(replace(robot.chain, origins=origins), robot.urdf_path, robot.tool_frame)
+    assert bent.closed_form is not None
+    raw = bent.ik_branches(path.poses)
+    q = follow_path(bent, path.poses, path.t)
+    error = np.abs(bent.forward_kinematics(q) - path.poses).max()
+    assert error < 1e-12
+    branch = np.nanargmin(np.abs(raw[0] - q[0]).max(axis=1))
+    assert np.abs(bent.forward_kinematics(raw[:, branch]) - path.poses).max() > 1e-12
+
+
+def test_a_path_that_never_moves_gives_each_start(one_way):
+    robot, path = one_way
+    branches = list(path_branches(robot, path.poses[:1], path.t[:1]))
+    starts = robot.ik_solutions(path.poses[0])
+    assert len(branches) == len(starts)
+    for q, start in zip(branches, starts, strict=True):
+        assert q.shape == (1, robot.dof)
+        np.testing.assert_array_equal(q[0], start)
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_first_pose_inside_the_sphere_but_out_of_reach_is_refused_at_the_start(one_way,
+                                                                                closed):
+    robot, path = one_way
+    poses = path.poses.copy()
+    poses[0] = transform(np.eye(3), [0.0, 0.0, 0.05])  # at the shoulder, pointing up
+    arm = robot if closed else _without_closed_form(robot)
+    with pytest.raises(UnreachableError,
+                       match="no joint vector within limits reaches the pose") as err:
+        follow_path(arm, poses, path.t)
+    assert str(err.value).endswith("at the start of the path, t = 0.000 s")
+    assert err.value.time == 0.0
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_path_leaving_the_reach_ends_no_later_than_its_first_sample_outside(one_way, closed):
+    """The knot follower screens every sample first and names the first one outside the
+    reach sphere; the closed form follows the path and finds where it really ends."""
+    robot, path = one_way
+    poses = path.poses.copy()
+    k = len(poses) // 2
+    poses[k:, :3, 3] *= 2.2  # the second half pushed out, by well under a metre
+    centre, radius, point = robot.reach_sphere
+    beyond = np.linalg.norm(poses[:, :3, :3] @ point + poses[:, :3, 3] - centre, axis=1) - radius
+    assert beyond[k - 1] < 0.0 < beyond[k] < 1.0
+    if closed:
+        with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
+            follow_path(robot, poses, path.t)
+        assert err.value.time <= path.t[k]
+        return
+    with pytest.raises(UnreachableError, match="leaves the arm's reach by t = ") as err:
+        follow_path(_without_closed_form(robot), poses, path.t)
+    assert err.value.time == path.t[k]
+    assert err.value.position_error == pytest.approx(beyond[k], rel=1e-9)
+    assert f"{path.t[k]:.3f} s" in str(err.value)
+
+
+def test_consecutive_samples_of_a_branch_stay_within_the_knot_deviation(one_way):
+    robot, path = one_way
+    for q in path_branches(robot, path.poses, path.t):
+        assert np.abs(np.diff(q, axis=0)).max() < MAX_KNOT_DEVIATION
