@@ -259,9 +259,18 @@ def _in_base(chain, point, q):
                                                                                   q)[..., :3, 3]
 
 
-@pytest.mark.parametrize("name", ["puma560", "ur5", "panda", "stanford_arm", "so100", "skew"])
+@pytest.mark.parametrize("name", ["puma560", "ur5", "panda", "stanford_arm", "so100", "skew",
+                                  "skew, two joints"])
 def test_reach_point_is_on_the_last_axis_at_the_common_normal(robot_by_name, name):
-    chain = _skew_chain() if name == "skew" else robot_by_name(name).chain
+    if name.startswith("skew"):
+        chain = _skew_chain()
+        if name == "skew, two joints":  # the last two joints alone
+            chain = replace(chain, **{k: getattr(chain, k)[1:] for k in (
+                "joint_names", "origins", "axes", "prismatic", "masses", "coms", "inertias",
+                "lower", "upper", "velocity_limits", "effort_limits", "armature", "viscous",
+                "coulomb")})
+    else:
+        chain = robot_by_name(name).chain
     _, _, point = ik.reach_sphere(chain)
     q = np.random.default_rng(4).uniform(-1.0, 1.0, (20, chain.dof))
     frames = joint_frames(chain, q)
