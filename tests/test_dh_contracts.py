@@ -39,9 +39,11 @@ def _rigid(pose):
     assert np.linalg.det(pose[:3, :3]) == pytest.approx(1.0, abs=1e-12)
 
 
-def test_a_one_joint_chain_has_a_table():
-    axis = np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])  # no x is obvious
-    chain = _chain([transform(rot_axis([1.0, 0.0, 0.0], 0.3), [0.1, 0.2, 0.3])], [axis])
+@pytest.mark.parametrize("axis", [[0.3, 0.5, 0.8], [1.0, 0.0, 0.0]])
+def test_a_one_joint_chain_has_a_table(axis):
+    # any x perpendicular to the axis will do: none is obvious, or x itself is the axis
+    axis = np.array(axis) / np.linalg.norm(axis)
+    chain = _chain([transform(np.eye(3), [0.1, 0.2, 0.3])], [axis])
     table = dh_table(chain)
     _reproduces(chain, table)
     _rigid(table.base)  # DH frame 0 is a frame
