@@ -161,6 +161,7 @@ def test_a_first_pose_inside_the_sphere_but_out_of_reach_is_refused_at_the_start
                                                                                 closed):
     robot, path = one_way
     poses = path.poses.copy()
+    poses[1:, :3, 3] += [0.0, 0.0, 2.0]  # the rest beyond reach: the earliest failure counts
     poses[0] = transform(np.eye(3), [0.0, 0.0, 0.05])  # at the shoulder, pointing up
     arm = robot if closed else _without_closed_form(robot)
     with pytest.raises(UnreachableError,

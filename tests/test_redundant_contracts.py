@@ -72,6 +72,24 @@ def test_stepping_sample_by_sample_follows_the_same_law(handover, outcomes, monk
     assert len(rest) and np.all(q[rest] == q[rest - 1])
 
 
+def test_the_tolerance_given_is_the_one_the_samples_are_put_onto_their_poses_to(handover,
+                                                                             outcomes,
+                                                                             monkeypatch):
+    """Stepped sample by sample (Heun, then Newton onto each pose), the samples land within
+    the tolerance asked for: 1e-4 leaves them looser than the default does."""
+    robot, path = handover
+    start = next(s for s, q in zip(*outcomes, strict=True) if not isinstance(q, UnreachableError))
+    monkeypatch.setattr(redundant, "ITERATIONS", 1)
+    monkeypatch.setattr(redundant, "SPLITS", 0)
+    errors = {}
+    for tol in (1e-4, None):
+        kwargs = {} if tol is None else {"tol": tol}
+        q = redundant.follow_redundant(robot, path, seed=start, **kwargs)
+        np.testing.assert_allclose(q[0], start, atol=1e-9)
+        errors[tol] = np.abs(robot.forward_kinematics(q) - path.poses).max()
+    assert errors[None] < 1e-10 < errors[1e-4] < 1e-4
+
+
 def test_a_joint_limit_is_reported_where_the_joint_first_leaves_its_range(handover, outcomes):
     robot, path = handover
     free = robot.with_limits(lower=np.full(7, -10.0), upper=np.full(7, 10.0))
@@ -135,8 +153,10 @@ def test_when_no_start_carries_through_the_farthest_failure_is_raised(handover, 
     ([0.0, 0.0, 1.2], "leaves the arm's reach"),  # beyond it
 ])
 def test_a_first_pose_out_of_reach_is_refused_at_the_start(handover, position, message):
+    """The earliest failure is the one reported, though every later pose is out of reach."""
     robot, path = handover
     poses = path.poses.copy()
+    poses[1:, :3, 3] += [0.0, 0.0, 2.0]  # all the others beyond the reach sphere
     poses[0] = pose_to_matrix(position, [np.pi, 0.0, 0.0])
     with pytest.raises(UnreachableError, match=message) as err:
         redundant.follow_redundant(robot, replace(path, poses=poses))
