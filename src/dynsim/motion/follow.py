@@ -368,5 +368,5 @@ def screen_reach(robot: Robot, poses: np.ndarray, t: np.ndarray) -> None:
     raise UnreachableError(
         f"{robot.name}: the path leaves the arm's reach {when} {t[k]:.3f} s (flange at "
         f"{np.round(poses[k, :3, 3], 3).tolist()} m in the base frame, at least "
-        f"{beyond[k]:.3g} m farther than the arm reaches: {radius:.3g} m from its shoulder)",
+        f"{beyond[k]:.3g} m beyond the arm's reach of {radius:.3g} m from its shoulder)",
         pose=poses[k], position_error=float(beyond[k]), time=float(t[k]))
