@@ -107,3 +107,55 @@ def test_a_sample_without_a_bound_counts_as_twice_the_least_one():
     y = np.array([3.0, np.inf, 1.0, 1.5, 2.0])
     stand_in = np.where(np.isfinite(y), y, 2.0)
     assert refine_least(t, seg, y, 2) == refine_least(t, seg, stand_in, 2) < 1.0
+
+
+def test_a_peak_next_to_the_last_sample_or_after_a_rest_is_refined():
+    from dynsim.evaluation.cycle_time import refine_peak
+
+    t = np.linspace(0.0, 1.0, 11)
+    y = 1.0 - (t - 0.87) ** 2  # largest sample 9, the one before the last
+    assert int(np.argmax(y)) == 9
+    assert refine_peak(t, np.zeros(11, dtype=int), y, 9) == pytest.approx(1.0, rel=1e-12)
+    y = 1.0 - (t - 0.23) ** 2  # largest sample 2; sample 0 is at rest, 1.. move
+    moving = np.r_[-1, np.zeros(10, dtype=int)]
+    assert refine_peak(t, moving, y, 2) == pytest.approx(1.0, rel=1e-12)
+
+
+def test_a_peak_midway_between_two_equal_samples_is_found():
+    """1 − (t − 0.375)² on a 0.25 s grid: samples 1 and 2 are equal (0.984375); the peak
+    between them is 1."""
+    from dynsim.evaluation.cycle_time import refine_peak
+
+    t = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+    y = 1.0 - (t - 0.375) ** 2
+    assert y[1] == y[2] and int(np.argmax(y)) == 1
+    assert refine_peak(t, np.zeros(5, dtype=int), y, 1) == 1.0
+
+
+def test_flat_series_and_repeated_times_are_left_alone_without_warnings():
+    """A constant ratio (a cruise) has no peak between samples; a peak on a repeated time
+    (a phase switch sampled twice) is the sample itself."""
+    from dynsim.evaluation.cycle_time import refine_peak
+
+    seg = np.zeros(5, dtype=int)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert refine_peak(np.linspace(0.0, 1.0, 5), seg, np.full(5, 0.7), 2) == 0.7
+        t = np.array([0.0, 0.25, 0.25, 0.5, 0.75])
+        y = np.array([0.5, 0.9, 1.0, 0.8, 0.4])
+        assert refine_peak(t, seg, y, 2) == 1.0  # the neighbour before it: the same time
+        t = np.array([0.0, 0.25, 0.5, 0.5, 0.75])
+        assert refine_peak(t, seg, y, 2) == 1.0  # the neighbour after it: the same time
+
+
+def test_torque_parts_default_to_the_rigid_body_as_inverse_dynamics_does(robot_by_name):
+    import dynsim
+    from dynsim.evaluation.cycle_time import torque_parts
+
+    puma = robot_by_name("puma560")  # has drive data: rotor inertia and friction
+    motion = dynsim.plan(puma, dynsim.load_task("default"))
+    rigid = puma.inverse_dynamics(motion.q, motion.qd, motion.qdd, gravity=motion.gravity,
+                                  payload=motion.payload)
+    np.testing.assert_allclose(torque_parts(puma, motion).at(1.0), rigid, rtol=1e-12,
+                               atol=1e-9)
+    assert not np.allclose(torque_parts(puma, motion, motor=True).at(1.0), rigid)
