@@ -43,11 +43,23 @@ def test_rest_samples_and_unloaded_joints_raise_no_warning_and_bind_nothing():
     assert (bound.joint, bound.sample, bound.limit) == (1, 1, "torque")
 
 
-def test_gravity_exactly_at_the_limit_is_within_it():
-    """τ(s) = 10 − s² against ±10 N·m: on the limit at rest, the lower one binds at s = √20."""
-    bound = _bound([[10.0]], [[0.0]], [[-1.0]], [10.0])
+@pytest.mark.parametrize(("static", "viscous", "inertial", "speed_scale"), [
+    (10.0, 0.0, -1.0, np.sqrt(20.0)),  # 10 − s² leaves +10 inwards: −10 binds at s = √20
+    (10.0, -2.0, 0.0, 10.0),           # 10 − 2 s: −10 at s = 10
+    (-10.0, 2.0, 1.0, -1.0 + np.sqrt(21.0)),  # −10 + 2 s + s² = 10
+    (10.0, 0.0, 1.0, 0.0),             # 10 + s²: over the limit at any speed-up
+    (10.0, 1.0, -5.0, 0.0),            # 10 + s − 5 s²: over it at first
+    (-10.0, -1.0, 0.0, 0.0),           # −10 − s
+    (10.0 * (1 + 5e-7), 0.0, -1.0, np.sqrt(20.0 + 5e-6)),  # over it within LIMIT_TOL
+    (10.0 * (1 + 5e-7), 0.0, 1.0, 0.0),
+])
+def test_gravity_on_the_limit_is_within_it_until_the_motion_pushes_it_out(
+        static, viscous, inertial, speed_scale):
+    """τ(s) = τ₀ + s τ₁ + s² τ₂ against ±10 N·m with |τ₀| on the limit: the bound is 0 if
+    the motion pushes the torque outward, else where it reaches the opposite limit."""
+    bound = _bound([[static]], [[viscous]], [[inertial]], [10.0])
     assert (bound.limit, bound.joint, bound.sample) == ("torque", 0, 0)
-    assert bound.speed_scale == pytest.approx(np.sqrt(20.0))
+    assert bound.speed_scale == pytest.approx(speed_scale, abs=1e-12)
 
 
 def test_gravity_over_the_limit_names_its_joint_and_sample():

@@ -135,7 +135,9 @@ def max_speed_scale(parts: TorqueParts, qd: np.ndarray, effort_limits: np.ndarra
     """The largest s such that every speed-up s' <= s keeps |τ| <= τ_max and |q̇| <= q̇_max.
 
     With the sample times ``t`` and moving segments ``segment`` of the motion, each joint's
-    binding value is refined between samples (:func:`refine_peak`).
+    binding value is refined between samples (:func:`refine_peak`). A sample whose static
+    torque is on its limit (to :data:`LIMIT_TOL`) binds at s = 0 if the motion pushes the
+    torque further out, and only at the opposite limit if it pulls it in.
     """
     limit = np.asarray(effort_limits, float)
     ratio0 = np.abs(parts.static) / limit
@@ -145,6 +147,14 @@ def max_speed_scale(parts: TorqueParts, qd: np.ndarray, effort_limits: np.ndarra
     upper = _first_positive_root(parts.inertial, parts.viscous, parts.static - limit)
     lower = _first_positive_root(parts.inertial, parts.viscous, parts.static + limit)
     s_torque = np.minimum(upper, lower)
+    # on a limit at rest (|τ₀| >= τ_max, to LIMIT_TOL): no speed-up if the motion pushes the
+    # torque further out; if it pulls it in, only the opposite limit can bind
+    on = ratio0 >= 1.0
+    if on.any():
+        outward = np.sign(parts.static) * np.where(parts.viscous != 0, parts.viscous,
+                                                   parts.inertial)
+        opposite = np.where(parts.static > 0, lower, upper)
+        s_torque = np.where(on, np.where(outward > 0, 0.0, opposite), s_torque)
     with np.errstate(divide="ignore"):
         s_speed = np.where(np.abs(qd) > 0, np.asarray(velocity_limits, float) / np.abs(qd),
                            np.inf)
