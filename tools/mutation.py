@@ -63,7 +63,8 @@ MODULES: dict[str, list[str]] = {
     # evaluation: cycle time, metrics, ranking, payload
     "evaluation/cycle_time.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                                  "test_cycle_time*.py"],
-    "evaluation/metrics.py": ["test_evaluation.py", "test_evaluation_edges*.py"],
+    "evaluation/metrics.py": ["test_evaluation.py", "test_evaluation_edges*.py",
+                              "test_metrics*.py"],
     "evaluation/ranking.py": ["test_ranking.py", "test_evaluation_edges*.py"],
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_payload*.py"],

@@ -1,0 +1,155 @@
+"""evaluate's contract: the ranking row, the time-optimal cycle time and its fallbacks, and
+the reasons it gives (margins, singularities, non-finite torques) with their messages."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import dynsim
+from dynsim.errors import ConvergenceError
+from dynsim.evaluation import metrics
+from dynsim.evaluation.metrics import Reason, evaluate
+from dynsim.evaluation.time_optimal import time_optimal
+from dynsim.serial.robot import Robot
+
+ROW_KEYS = {
+    "name", "feasible", "reasons", "nominal_cycle_time_s", "min_cycle_time_s",
+    "cycle_time_method", "scaled_cycle_time_s", "speed_scale", "binding", "scaled_binding",
+    "time_optimal_limit_ratio", "peak_torque_ratio", "rms_torque_ratio", "peak_speed_ratio",
+    "energy_J", "energy_net_J", "min_manipulability", "min_conditioning", "joint_limit_margin",
+    "min_clearance_m", "crosscheck_tau_rel_error", "drive_model", "warnings", "limit_margin",
+    "per_joint"}
+PER_JOINT = ("peak_torque_ratio", "rms_torque_ratio", "peak_speed_ratio")
+
+
+@pytest.fixture(scope="module")
+def task():
+    base = dynsim.load_task("default")
+    return replace(base, dwell=np.zeros(len(base.waypoints)))  # no dwell: cycle = moving time
+
+
+@pytest.fixture(scope="module")
+def ur10(robot_by_name, task):
+    return evaluate(robot_by_name("ur10"), task)
+
+
+def _quick(robot, task, **kwargs):
+    return evaluate(robot, task, crosscheck=False, collisions=False, **kwargs)
+
+
+def test_a_reason_row_has_its_five_fields():
+    reason = Reason("speed", "elbow needs 120.0% of its speed limit", 1.25, "elbow", 1.2)
+    assert reason.to_dict() == {"kind": "speed", "message": reason.message, "time_s": 1.25,
+                                "joint": "elbow", "value": 1.2}
+
+
+def test_the_ranking_row_carries_every_result(ur10):
+    row = ur10.to_dict()
+    assert set(row) == ROW_KEYS
+    for key in ROW_KEYS - {"name", "reasons", "warnings", "per_joint",
+                           "time_optimal_limit_ratio", *PER_JOINT}:
+        assert row[key] == getattr(ur10, key), key
+    assert row["name"] == "ur10" and row["warnings"] == list(ur10.warnings)
+    assert row["reasons"] == [r.to_dict() for r in ur10.reasons]
+    assert row["time_optimal_limit_ratio"] == ur10.time_optimal.max_limit_ratio
+    for key in PER_JOINT:
+        values = getattr(ur10, key)
+        assert row[key] == float(values.max())
+        assert row["per_joint"][key] == dict(zip(ur10.joint_names, values.tolist(),
+                                                 strict=True))
+
+
+def test_an_unreachable_row_has_no_numbers(robot_by_name, task):
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.0]
+    row = evaluate(robot_by_name("ur10"), task, base=far).to_dict()
+    assert set(row) == ROW_KEYS and row["feasible"] is False
+    for key in ("min_cycle_time_s", "time_optimal_limit_ratio", *PER_JOINT):
+        assert row[key] is None
+    assert row["per_joint"] == dict.fromkeys(PER_JOINT)
+
+
+def test_the_cycle_time_is_the_time_optimal_one_with_the_drives_and_the_margin(
+        robot_by_name, task):
+    puma = robot_by_name("puma560")
+    held = replace(task, limit_margin=0.9, speed=0.3 * task.speed)
+    for motor in (True, False):
+        ev = _quick(puma, held, motor=motor)
+        best = time_optimal(puma, ev.motion, motor, 0.9)
+        assert ev.cycle_time_method == "time-optimal"
+        assert (ev.min_cycle_time_s, ev.binding) == (best.cycle_time_s, best.binding)
+        assert ev.min_cycle_time_s <= ev.scaled_cycle_time_s
+    assert best.cycle_time_s != time_optimal(puma, ev.motion, True, 0.9).cycle_time_s
+
+
+def test_a_failed_time_optimal_solve_falls_back_to_the_scaled_time(robot_by_name, task,
+                                                                   monkeypatch):
+    def stalled(*args):
+        raise ConvergenceError("the friction iteration stalled")
+
+    monkeypatch.setattr(metrics, "time_optimal", stalled)
+    ev = _quick(robot_by_name("ur10"), task)
+    assert ev.cycle_time_method == "scaled" and ev.time_optimal is None
+    assert (ev.min_cycle_time_s, ev.binding) == (ev.scaled_cycle_time_s, ev.scaled_binding)
+    assert "time-optimal timing not found (the friction iteration stalled); the cycle time " \
+        "is the scaled one" in ev.warnings
+
+
+def test_a_time_optimal_timing_over_a_limit_is_kept_with_a_warning(robot_by_name, task,
+                                                                  monkeypatch):
+    def over(*args):
+        return dataclasses.replace(time_optimal(*args), max_limit_ratio=1.05)
+
+    monkeypatch.setattr(metrics, "time_optimal", over)
+    ev = _quick(robot_by_name("ur10"), task)
+    assert ev.cycle_time_method == "time-optimal"
+    assert ev.to_dict()["time_optimal_limit_ratio"] == 1.05
+    assert "the time-optimal timing exceeds a limit by 0.05 (relative) at a check sample" \
+        in ev.warnings
+
+
+def test_a_path_close_to_a_singularity_is_a_reason_with_its_time_and_value(
+        robot_by_name, task, monkeypatch):
+    plan = metrics.plan
+
+    def through_a_singularity(*args, **kwargs):
+        motion = plan(*args, **kwargs)
+        conditioning = motion.conditioning.copy()
+        k = len(conditioning) // 2
+        conditioning[k] = 0.004
+        return replace(motion, conditioning=conditioning)
+
+    monkeypatch.setattr(metrics, "plan", through_a_singularity)
+    ev = _quick(robot_by_name("ur10"), task)
+    (reason,) = [r for r in ev.reasons if r.kind == "singularity"]
+    t = ev.motion.t[len(ev.motion.t) // 2]
+    assert (reason.time_s, reason.joint, reason.value) == (t, None, 0.004)
+    assert reason.message == (f"the path passes close to a singularity at t = {t:.2f} s "
+                              "(inverse condition number 0.004 < 0.01)")
+    assert ev.scaled_cycle_time_s is None  # no timing cures it
+
+
+def test_a_margin_is_named_in_the_reasons(robot_by_name, task):
+    ur10 = robot_by_name("ur10")
+    slow = _quick(ur10, replace(task, limit_margin=0.5), optimal=False)
+    (reason,) = [r for r in slow.reasons if r.kind == "speed"]
+    share = reason.value * 0.5
+    assert reason.message == (f"{reason.joint} needs {share:.1%} of its speed limit (50% of it "
+                              f"allowed) at t = {reason.time_s:.2f} s")
+
+
+def test_non_finite_torques_are_an_invalid_model(robot_by_name, task):
+    ur5 = robot_by_name("ur5")
+    masses = ur5.chain.masses.copy()
+    masses[2] = np.nan
+    broken = Robot(replace(ur5.chain, masses=masses), ur5.urdf_path, ur5.tool_frame,
+                   tool=ur5.tool, reach_m=ur5.reach_m, payload_kg=5.0)
+    ev = evaluate(broken, task, crosscheck=False)
+    assert [r.kind for r in ev.reasons] == ["invalid"]
+    assert ev.reasons[0].message == ("the torques are not finite (check the payload and the "
+                                     "model's inertials)")
+    assert ev.min_clearance_m is None and ev.min_cycle_time_s is None
