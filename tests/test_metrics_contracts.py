@@ -114,16 +114,16 @@ def test_a_time_optimal_timing_over_a_limit_is_kept_with_a_warning(robot_by_name
 
 def test_a_path_close_to_a_singularity_is_a_reason_with_its_time_and_value(
         robot_by_name, task, monkeypatch):
-    plan = metrics.plan
+    plans = metrics.plans
 
     def through_a_singularity(*args, **kwargs):
-        motion = plan(*args, **kwargs)
-        conditioning = motion.conditioning.copy()
-        k = len(conditioning) // 2
-        conditioning[k] = 0.004
-        return replace(motion, conditioning=conditioning)
+        for motion in plans(*args, **kwargs):
+            conditioning = motion.conditioning.copy()
+            k = len(conditioning) // 2
+            conditioning[k] = 0.004
+            yield replace(motion, conditioning=conditioning)
 
-    monkeypatch.setattr(metrics, "plan", through_a_singularity)
+    monkeypatch.setattr(metrics, "plans", through_a_singularity)
     ev = _quick(robot_by_name("ur10"), task)
     (reason,) = [r for r in ev.reasons if r.kind == "singularity"]
     t = ev.motion.t[len(ev.motion.t) // 2]
