@@ -18,7 +18,7 @@ from dynsim.errors import UnreachableError
 from dynsim.motion.cartesian import cartesian_path
 from dynsim.motion.follow import MAX_KNOT_DEVIATION, follow_path, path_branches
 from dynsim.serial.robot import Robot
-from dynsim.spatial import rotx, rotz, transform
+from dynsim.spatial import rot_axis, rotx, rotz, transform
 
 
 def _without_closed_form(robot):
@@ -80,20 +80,136 @@ def test_a_joint_turning_through_pi_stays_continuous(robot_by_name, closed):
     np.testing.assert_allclose(robot.forward_kinematics(q), poses, atol=1e-10)
 
 
-@pytest.mark.parametrize(("turn", "shift"), [(2.0, -2 * np.pi), (-2.0, 0.0)])
-def test_a_joint_that_would_leave_its_range_takes_the_copy_a_turn_away(robot_by_name, turn,
-                                                                       shift):
-    """Joint 6 of a UR5 spans ±2π: starting at 5 rad, a path turning it by +2 rad fits only
-    one turn lower; turning it by −2 rad, the copy nearest the seed is kept."""
+@pytest.mark.parametrize(("start", "turn", "shift"), [(5.0, 2.0, -2 * np.pi),
+                                                      (-5.0, -2.0, 2 * np.pi), (5.0, -2.0, 0.0)])
+def test_a_joint_that_would_leave_its_range_takes_the_copy_a_turn_away(robot_by_name, start,
+                                                                       turn, shift):
+    """Joint 6 of a UR5 spans ±2π: starting at ±5 rad, a path turning it 2 rad further fits
+    only one turn back; turning it the other way, the copy nearest the seed is kept."""
     robot = robot_by_name("ur5")
-    q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 5.0])
+    q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, start])
     poses, t = _turning(robot, q0, turn)
     q = follow_path(robot, poses, t, seed=q0)
-    assert q[0, 5] == pytest.approx(5.0 + shift, abs=1e-9)
+    assert q[0, 5] == pytest.approx(start + shift, abs=1e-9)
     np.testing.assert_allclose(q[0, :5], q0[:5], atol=1e-9)
     assert np.all((q >= robot.lower_limits) & (q <= robot.upper_limits))
     assert np.abs(np.diff(q, axis=0)).max() < 0.05
     np.testing.assert_allclose(robot.forward_kinematics(q), poses, atol=1e-10)
+
+
+def _joint_line(qa, qb, count=200):
+    """Joint vectors on the straight line qa → qb, and their times over 1 s."""
+    s = np.linspace(0.0, 1.0, count)
+    return qa + s[:, None] * (np.asarray(qb) - qa), s
+
+
+@pytest.mark.parametrize(("name", "qa", "qb"), [
+    ("ur5", [0.3, -1.2, 1.4, -0.8, 0.3, 0.4], [0.6, -1.0, 1.2, -0.5, -0.3, 0.9]),
+    ("puma560", [0.3, 0.5, -0.8, 0.4, 0.3, 0.4], [0.6, 0.7, -1.0, 0.9, -0.3, 0.9]),
+])
+def test_a_path_through_the_wrist_singularity_keeps_its_branch(robot_by_name, name, qa, qb):
+    """θ5 passes through 0, where the closed form's wrist branches meet and swap places: the
+    joint path that made the poses is the one followed, by either follower."""
+    robot = robot_by_name(name)
+    q, t = _joint_line(np.array(qa), qb)
+    poses = robot.forward_kinematics(q)
+    arms = [robot] + ([_without_closed_form(robot)] if name == "ur5" else [])
+    for arm in arms:
+        np.testing.assert_allclose(follow_path(arm, poses, t, seed=q[0]), q, atol=1e-9)
+
+
+def test_an_unlimited_joint_turns_as_far_as_the_path_goes(robot_by_name):
+    # Kinova's sixth joint has no stop: turned by 20 rad, it reads 20 rad more at the end
+    robot = robot_by_name("kinova_gen2")
+    assert robot.upper_limits[5] == np.inf
+    q0 = np.array([2.141, 2.139, 4.602, 0.3, 2.464, 0.57])
+    q, t = _joint_line(q0, q0 + [0, 0, 0, 0, 0, 20.0], count=600)
+    np.testing.assert_allclose(follow_path(robot, robot.forward_kinematics(q), t, seed=q0), q,
+                               atol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def shoulder_limited(one_way):
+    """The UR5 with joint 1 in [−1, 3.5] rad: on the one-way path the left-shoulder branches
+    (joint 1 from 2.76 to 4.29 rad) run into the limit, the right ones (−0.79 to 0.71) not."""
+    robot, path = one_way
+    lower, upper = robot.lower_limits.copy(), robot.upper_limits.copy()
+    lower[0], upper[0] = -1.0, 3.5
+    return robot.with_limits(lower=lower, upper=upper), path
+
+
+def test_branches_that_meet_a_limit_give_way_to_those_that_do_not(shoulder_limited, one_way):
+    limited, path = shoulder_limited
+    free = list(path_branches(one_way[0], path.poses, path.t))
+    within = [q for q in free if np.all((q >= limited.lower_limits)
+                                        & (q <= limited.upper_limits))]
+    assert 0 < len(within) < len(free)
+    for arm in (limited, _without_closed_form(limited)):
+        branches = list(path_branches(arm, path.poses, path.t))  # no error: some carried
+        assert len(branches) == len(within)
+        for q in branches:
+            assert min(np.abs(q - w).max() for w in within) < 1e-9
+
+
+def test_a_knot_that_fails_from_its_extrapolated_guess_is_retried_from_the_knot_before(
+        one_way, monkeypatch):
+    robot, path = one_way
+    numerical = _without_closed_form(robot)
+    solve = numerical.solve_ik
+    hard = path.poses[[40, 120, 200]]  # knots of both grids (every 40 and every 10 samples)
+
+    def flaky(targets, guesses, rest=None, max_iter=60):
+        """The damped least squares, but said to fail at these knots unless given 200 steps."""
+        res = solve(targets, guesses, rest=rest, max_iter=max_iter)
+        if max_iter < 200 and len(targets) <= 8 and any(np.array_equal(targets[0], h)
+                                                        for h in hard):
+            res = replace(res, position_error=np.ones(len(targets)))
+        return res
+
+    monkeypatch.setattr(numerical, "solve_ik", flaky)
+    exact = list(path_branches(robot, path.poses, path.t))
+    knots = list(path_branches(numerical, path.poses, path.t))
+    assert len(knots) == len(exact)
+    for a, b in zip(exact, knots, strict=True):
+        np.testing.assert_allclose(b, a, atol=1e-9)
+
+
+def test_knots_far_too_sparse_are_refined(robot_by_name):
+    # joint 6 turns there and back within one knot interval: linear interpolation between
+    # the knots misses it by 1.5 rad, so the path is followed again with fine knots
+    robot = robot_by_name("ur5")
+    q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 0.5])
+    t = np.linspace(0.0, 1.0, 200)
+    q = np.tile(q0, (len(t), 1))
+    q[:, 5] += 1.5 * np.sin(np.pi * t)
+    poses = robot.forward_kinematics(q)
+    for spacing in (0.15, 2.0):  # with the quick pass, and without
+        out = follow_path(_without_closed_form(robot), poses, t, seed=q0, knot_spacing=spacing)
+        np.testing.assert_allclose(out, q, atol=1e-9)
+
+
+def test_a_two_sample_path_is_followed_sample_by_sample(one_way):
+    robot, path = one_way
+    for q in path_branches(robot, path.poses[:2], path.t[:2]):
+        assert q.shape == (2, robot.dof)
+        np.testing.assert_allclose(robot.forward_kinematics(q), path.poses[:2], atol=1e-12)
+
+
+def test_the_tolerance_given_decides_whether_a_start_is_a_solution(robot_by_name):
+    """A 5-joint arm cannot reach a pose pushed ~1e-5 off its reachable set: a path starting
+    there is followed with tol = 1e-4 and refused with the default."""
+    robot = robot_by_name("so100")
+    q = robot.mid_range + 0.2
+    off = np.linalg.svd(robot.jacobian(q))[0][:, -1] * 1e-5  # what no joint moves
+    target = robot.forward_kinematics(q)
+    target[:3, 3] += off[:3]
+    angle = np.linalg.norm(off[3:])
+    target[:3, :3] = rot_axis(off[3:] / angle, angle) @ target[:3, :3]
+    assert follow_path(robot, target[None], np.zeros(1), seed=q, tol=1e-4).shape == (1, 5)
+    with pytest.raises(UnreachableError, match="at the start of the path") as err:
+        follow_path(robot, target[None], np.zeros(1), seed=q)
+    np.testing.assert_array_equal(err.value.pose, target)
+    assert 1e-6 < err.value.position_error < 1e-4 and err.value.orientation_error > 0.0
 
 
 def _message_numbers(err):
@@ -123,7 +239,7 @@ def test_a_joint_limit_ends_the_branch_where_the_joint_first_leaves_its_range(ro
     time, flange, position, degrees = _message_numbers(err.value)
     assert time == pytest.approx(err.value.time, abs=5e-4)
     index = int(np.argmin(np.abs(t - err.value.time)))
-    np.testing.assert_allclose(flange, poses[index, :3, 3], atol=5e-4)
+    assert flange == np.round(poses[index, :3, 3], 3).tolist()  # to the millimetre
     np.testing.assert_allclose(err.value.pose, poses[index])
     assert err.value.position_error > 0 or err.value.orientation_error > 0
     assert position == pytest.approx(err.value.position_error, rel=5e-3)
@@ -191,7 +307,15 @@ def test_a_path_leaving_the_reach_ends_no_later_than_its_first_sample_outside(on
         follow_path(_without_closed_form(robot), poses, path.t)
     assert err.value.time == path.t[k]
     assert err.value.position_error == pytest.approx(beyond[k], rel=1e-9)
-    assert f"{path.t[k]:.3f} s" in str(err.value)
+    np.testing.assert_array_equal(err.value.pose, poses[k])
+    m = re.search(r"by t = ([\d.]+) s \(flange at \[([-\d., ]+)\] m in the base frame, at "
+                  r"least ([\d.e+-]+) m farther than the arm reaches: ([\d.]+) m from its "
+                  r"shoulder\)", str(err.value))
+    assert m, str(err.value)
+    assert float(m[1]) == round(path.t[k], 3)
+    assert [float(x) for x in m[2].split(",")] == np.round(poses[k, :3, 3], 3).tolist()
+    assert float(m[3]) == pytest.approx(beyond[k], rel=5e-3)
+    assert float(m[4]) == pytest.approx(radius, rel=5e-3)
 
 
 def test_consecutive_samples_of_a_branch_stay_within_the_knot_deviation(one_way):
