@@ -309,7 +309,7 @@ def test_a_path_leaving_the_reach_ends_no_later_than_its_first_sample_outside(on
     assert err.value.position_error == pytest.approx(beyond[k], rel=1e-9)
     np.testing.assert_array_equal(err.value.pose, poses[k])
     m = re.search(r"by t = ([\d.]+) s \(flange at \[([-\d., ]+)\] m in the base frame, at "
-                  r"least ([\d.e+-]+) m farther than the arm reaches: ([\d.]+) m from its "
+                  r"least ([\d.e+-]+) m beyond the arm's reach of ([\d.]+) m from its "
                   r"shoulder\)", str(err.value))
     assert m, str(err.value)
     assert float(m[1]) == round(path.t[k], 3)
