@@ -140,7 +140,7 @@ def _polish(robot: Robot, poses: np.ndarray, q: np.ndarray) -> tuple[np.ndarray,
     miss = np.abs(error).max(axis=1) > ik.TOLERANCE
     if miss.any():
         q = q.copy()
-        q[miss] = robot.solve_ik(poses[miss], q[miss], rest=q[miss]).q
+        q[miss] = robot.solve_ik(poses[miss], q[miss]).q
         error[miss] = ik.pose_error(robot.forward_kinematics(q[miss]), poses[miss])
     return q, error
 
@@ -234,8 +234,8 @@ def _carried(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray,
     knots, qk, alive, last = _carry(robot, poses, t, starts, tol, knot_spacing)
     found = False
     for b in np.flatnonzero(alive):
-        guesses = _interpolate(len(poses), knots, qk[:, b])
-        res = robot.solve_ik(poses, guesses, rest=guesses)
+        guesses = _interpolate(np.arange(len(poses)), knots, qk[:, b])
+        res = robot.solve_ik(poses, guesses)  # (a redundant arm is held near the guesses)
         bad = np.flatnonzero(~res.converged(tol))
         if np.abs(res.q - guesses).max() > MAX_KNOT_DEVIATION and \
                 knot_spacing > FINE_KNOT_SPACING_S:
@@ -258,10 +258,9 @@ def _grid(t: np.ndarray, spacing: float) -> np.ndarray:
     return np.unique(np.r_[np.arange(0, len(t), step), len(t) - 1])
 
 
-def _interpolate(count: int, knots: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Joint vectors at samples 0 … count−1 interpolated linearly between knots (K, n)."""
-    return np.stack([np.interp(np.arange(count), knots, q[:, j]) for j in range(q.shape[1])],
-                    axis=1)
+def _interpolate(at: np.ndarray, knots: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Joint vectors at the samples ``at`` interpolated linearly between knots (K, n)."""
+    return np.stack([np.interp(at, knots, q[:, j]) for j in range(q.shape[1])], axis=1)
 
 
 def _fill(robot: Robot, poses: np.ndarray, at: np.ndarray, knots: np.ndarray, qk: np.ndarray,
@@ -271,8 +270,8 @@ def _fill(robot: Robot, poses: np.ndarray, at: np.ndarray, knots: np.ndarray, qk
     Returns:
         (q (len(at), n), True where converged within :data:`MAX_KNOT_DEVIATION` of the guess).
     """
-    guesses = _interpolate(int(at[-1]) + 1, knots, qk)[at]
-    res = robot.solve_ik(poses[at], guesses, rest=guesses)
+    guesses = _interpolate(at, knots, qk)
+    res = robot.solve_ik(poses[at], guesses)
     near = np.abs(res.q - guesses).max(axis=1) <= MAX_KNOT_DEVIATION
     return res.q, res.converged(tol) & near
 
@@ -301,8 +300,7 @@ def _carry(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray, t
         res = robot.solve_ik(target, guess, rest=qk[k - 1][alive])
         failed = ~res.converged(tol)
         if retry and failed.any():  # from the previous knot itself, with more iterations
-            again = robot.solve_ik(target[failed], qk[k - 1][alive][failed],
-                                   rest=qk[k - 1][alive][failed], max_iter=200)
+            again = robot.solve_ik(target[failed], qk[k - 1][alive][failed], max_iter=200)
             res = _merge(res, failed, again)
         ok = res.converged(tol)
         idx = np.flatnonzero(alive)
