@@ -151,6 +151,28 @@ def test_branches_that_meet_a_limit_give_way_to_those_that_do_not(shoulder_limit
             assert min(np.abs(q - w).max() for w in within) < 1e-9
 
 
+def _between(limited, path, weight):
+    """A seed between the first right- and left-shoulder starts (joint 1 below / above 1)."""
+    starts = limited.ik_solutions(path.poses[0])
+    right, left = starts[starts[:, 0] < 1.0][0], starts[starts[:, 0] > 1.0][0]
+    return right + weight * (left - right)
+
+
+@pytest.mark.parametrize(("weight", "carried"), [(0.3, 2), (0.45, 1)])
+def test_the_starts_after_the_first_are_carried_too_and_quietly(shoulder_limited, weight,
+                                                                carried):
+    """With the quick pass done for the first start, the second is carried through knots as
+    well; one that runs into the limit is left out without an error (a branch was found)."""
+    limited, path = shoulder_limited
+    seed = _between(limited, path, weight)  # nearest: right, right (0.3); right, left (0.45)
+    exact = list(path_branches(limited, path.poses, path.t, seed=seed, max_branches=2))
+    knots = list(path_branches(_without_closed_form(limited), path.poses, path.t, seed=seed,
+                               max_branches=2))
+    assert len(exact) == len(knots) == carried
+    for a, b in zip(exact, knots, strict=True):
+        np.testing.assert_allclose(b, a, atol=1e-9)
+
+
 def test_a_knot_that_fails_from_its_extrapolated_guess_is_retried_from_the_knot_before(
         one_way, monkeypatch):
     robot, path = one_way
