@@ -16,7 +16,12 @@ import pytest
 import dynsim
 from dynsim.errors import UnreachableError
 from dynsim.motion.cartesian import cartesian_path
-from dynsim.motion.follow import MAX_KNOT_DEVIATION, follow_path, path_branches
+from dynsim.motion.follow import (
+    COARSE_KNOT_SPACING_S,
+    MAX_KNOT_DEVIATION,
+    follow_path,
+    path_branches,
+)
 from dynsim.serial.robot import Robot
 from dynsim.spatial import rot_axis, rotx, rotz, transform
 
@@ -344,3 +349,33 @@ def test_consecutive_samples_of_a_branch_stay_within_the_knot_deviation(one_way)
     robot, path = one_way
     for q in path_branches(robot, path.poses, path.t):
         assert np.abs(np.diff(q, axis=0)).max() < MAX_KNOT_DEVIATION
+
+
+@pytest.mark.parametrize("spacing", [0.05, 0.5])
+def test_knots_are_solved_one_after_the_other_about_knot_spacing_apart(one_way, spacing,
+                                                                      monkeypatch):
+    """KNOT_SPACING_S is the time between the samples solved one after the other: a quick
+    pass every COARSE_KNOT_SPACING_S first (when the spacing is finer), then the knots at
+    the spacing asked for and every sample, each level all at once."""
+    robot, path = one_way
+    numerical = _without_closed_form(robot)
+    solve = numerical.solve_ik
+    sizes = []
+
+    def counting(targets, guesses, rest=None, max_iter=60):
+        sizes.append(len(targets))
+        return solve(targets, guesses, rest=rest, max_iter=max_iter)
+
+    monkeypatch.setattr(numerical, "solve_ik", counting)
+    follow_path(numerical, path.poses, path.t, max_branches=1, knot_spacing=spacing)
+    duration = path.t[-1]
+    after = sizes[sizes.index(1):]  # after the IK of the first pose: one start, knot by knot
+    sequential = [s for s in after if s == 1]
+    coarse = COARSE_KNOT_SPACING_S if spacing < COARSE_KNOT_SPACING_S else spacing
+    assert abs(len(sequential) - duration / coarse) <= 1.5
+    batches = [s for s in after if s > 1]
+    assert batches[-1] == len(path.t)
+    if spacing < COARSE_KNOT_SPACING_S:
+        assert len(batches) == 2 and abs(batches[0] - duration / spacing) <= 2.5
+    else:
+        assert len(batches) == 1

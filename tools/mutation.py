@@ -51,8 +51,8 @@ MODULES: dict[str, list[str]] = {
     "serial/dynamics.py": ["test_dynamics*.py", "test_random_dh.py", "test_crosscheck.py",
                            "test_evaluation.py", "test_physics_serial*.py",
                            "test_drive_model*.py"],
-    "serial/_tape.py": ["test_dynamics.py", "test_random_dh.py", "test_crosscheck.py",
-                        "test_physics_serial*.py"],
+    "serial/_tape.py": ["test_tape*.py", "test_dynamics.py", "test_random_dh.py",
+                        "test_crosscheck.py", "test_physics_serial*.py"],
     "serial/kinematics.py": ["test_link_transforms.py", "test_random_dh.py", "test_ik.py",
                              "test_physics_serial*.py"],
     # inverse kinematics: the numerical solver and reach bound, the closed forms, DH tables
