@@ -202,3 +202,19 @@ def test_a_chain_of_neither_family_has_no_closed_form(robot_by_name):
     origins = chain.origins.copy()
     origins[2] = origins[2] @ transform(rotx(0.1))  # the third axis no longer parallel
     assert closed_form(replace(chain, origins=origins)) is None
+
+
+def test_a_table_a_hair_off_its_family_is_solved_to_that_hair():
+    """a1 = a5 = 5e-11 m (inside STRUCTURE): still UR type, and each branch misses its pose
+    by no more than such a length, also where the shoulder turns a quarter (cos θ1 = 0)."""
+    rng = np.random.default_rng(30)
+    table = _table("ur", rng, a={0: 5e-11, 4: 5e-11})
+    assert arm_family(table) == "ur"
+    q = rng.uniform(-np.pi, np.pi, (40, 6))
+    q = np.r_[_dh_angles(table, q[:20], 0, np.pi / 2), _dh_angles(table, q[20:], 0, -np.pi / 2)]
+    targets = table.forward(q)
+    branches = ClosedForm(table, "ur").solve(targets)
+    found = ~np.isnan(branches).any(axis=2)
+    assert found.any(axis=1).all()
+    error = np.abs(table.forward(np.where(found[..., None], branches, 0.0)) - targets[:, None])
+    assert error.max(axis=(2, 3))[found].max() < 1e-9
