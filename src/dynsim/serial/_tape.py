@@ -108,18 +108,22 @@ def _fold_negations(ops: list[tuple], keep: set[int]) -> list[tuple]:
     """
     negated = {result: operands[0] for ufunc, operands, result in ops
                if ufunc is np.negative and result not in keep}
+
+    def neg(x) -> bool:  # a slot (int) holding a negation; a number (float) never is one
+        return isinstance(x, int) and x in negated
+
     out = []
     for ufunc, operands, result in ops:
         a, b = (operands + (None,))[:2]
-        if ufunc is np.add and b in negated:
+        if ufunc is np.add and neg(b):
             ufunc, operands = np.subtract, (a, negated[b])
-        elif ufunc is np.add and a in negated:
+        elif ufunc is np.add and neg(a):
             ufunc, operands = np.subtract, (b, negated[a])
-        elif ufunc is np.subtract and b in negated:
+        elif ufunc is np.subtract and neg(b):
             ufunc, operands = np.add, (a, negated[b])
-        elif ufunc is np.multiply and a in negated and isinstance(b, float):
+        elif ufunc is np.multiply and neg(a) and isinstance(b, float):
             operands = (negated[a], -b)
-        elif ufunc is np.multiply and b in negated and isinstance(a, float):
+        elif ufunc is np.multiply and neg(b) and isinstance(a, float):
             operands = (-a, negated[b])
         out.append((ufunc, operands, result))
     return out
