@@ -23,6 +23,8 @@ EXPRESSIONS = {  # evaluated on placeholders to record them, on arrays as the or
     "(-y) * 3": lambda x, y: (-y) * 3.0,
     "3 * (-y)": lambda x, y: 3.0 * (-y),
     "(-y) * x": lambda x, y: (-y) * x,
+    "(-y) - 3": lambda x, y: (-y) - 3.0,
+    "(-y) + 3": lambda x, y: (-y) + 3.0,
     "(x - y) * (x + y) - (-x) * 2": lambda x, y: (x - y) * (x + y) - (-x) * 2.0,
 }
 
@@ -42,3 +44,20 @@ def test_a_compiled_tape_computes_what_was_recorded_on_every_block(name):
         out, negated = program.run()
         np.testing.assert_allclose(out, expression(a, b), rtol=0, atol=1e-15)
         np.testing.assert_array_equal(negated, -b)
+
+
+def test_a_number_is_never_taken_for_the_negation_in_the_slot_of_that_number():
+    tape = Tape()
+    x, y = tape.input("x"), tape.input("y")
+    n = -y  # slot 2, used but not an output
+    assert n.slot == 2
+    product = n * x
+    shifted = x + 2.0  # the number 2.0, not slot 2
+    scaled = tape.record(np.multiply, 3.0, n)  # a number times a negation, that order
+    program = tape.compile([shifted, product, scaled], size=3)
+    program.inputs["x"][:] = [1.0, 2.0, 3.0]
+    program.inputs["y"][:] = [10.0, 20.0, 30.0]
+    out = program.run()
+    np.testing.assert_array_equal(out[0], [3.0, 4.0, 5.0])
+    np.testing.assert_array_equal(out[1], [-10.0, -40.0, -90.0])
+    np.testing.assert_array_equal(out[2], [-30.0, -60.0, -90.0])
