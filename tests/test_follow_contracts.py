@@ -16,7 +16,12 @@ import pytest
 import dynsim
 from dynsim.errors import UnreachableError
 from dynsim.motion.cartesian import cartesian_path
-from dynsim.motion.follow import MAX_KNOT_DEVIATION, follow_path, path_branches
+from dynsim.motion.follow import (
+    COARSE_KNOT_SPACING_S,
+    MAX_KNOT_DEVIATION,
+    follow_path,
+    path_branches,
+)
 from dynsim.serial.robot import Robot
 from dynsim.spatial import rot_axis, rotx, rotz, transform
 
@@ -149,6 +154,28 @@ def test_branches_that_meet_a_limit_give_way_to_those_that_do_not(shoulder_limit
         assert len(branches) == len(within)
         for q in branches:
             assert min(np.abs(q - w).max() for w in within) < 1e-9
+
+
+def _between(limited, path, weight):
+    """A seed between the first right- and left-shoulder starts (joint 1 below / above 1)."""
+    starts = limited.ik_solutions(path.poses[0])
+    right, left = starts[starts[:, 0] < 1.0][0], starts[starts[:, 0] > 1.0][0]
+    return right + weight * (left - right)
+
+
+@pytest.mark.parametrize(("weight", "carried"), [(0.3, 2), (0.45, 1)])
+def test_the_starts_after_the_first_are_carried_too_and_quietly(shoulder_limited, weight,
+                                                                carried):
+    """With the quick pass done for the first start, the second is carried through knots as
+    well; one that runs into the limit is left out without an error (a branch was found)."""
+    limited, path = shoulder_limited
+    seed = _between(limited, path, weight)  # nearest: right, right (0.3); right, left (0.45)
+    exact = list(path_branches(limited, path.poses, path.t, seed=seed, max_branches=2))
+    knots = list(path_branches(_without_closed_form(limited), path.poses, path.t, seed=seed,
+                               max_branches=2))
+    assert len(exact) == len(knots) == carried
+    for a, b in zip(exact, knots, strict=True):
+        np.testing.assert_allclose(b, a, atol=1e-9)
 
 
 def test_a_knot_that_fails_from_its_extrapolated_guess_is_retried_from_the_knot_before(
@@ -322,3 +349,33 @@ def test_consecutive_samples_of_a_branch_stay_within_the_knot_deviation(one_way)
     robot, path = one_way
     for q in path_branches(robot, path.poses, path.t):
         assert np.abs(np.diff(q, axis=0)).max() < MAX_KNOT_DEVIATION
+
+
+@pytest.mark.parametrize("spacing", [0.05, 0.5])
+def test_knots_are_solved_one_after_the_other_about_knot_spacing_apart(one_way, spacing,
+                                                                      monkeypatch):
+    """KNOT_SPACING_S is the time between the samples solved one after the other: a quick
+    pass every COARSE_KNOT_SPACING_S first (when the spacing is finer), then the knots at
+    the spacing asked for and every sample, each level all at once."""
+    robot, path = one_way
+    numerical = _without_closed_form(robot)
+    solve = numerical.solve_ik
+    sizes = []
+
+    def counting(targets, guesses, rest=None, max_iter=60):
+        sizes.append(len(targets))
+        return solve(targets, guesses, rest=rest, max_iter=max_iter)
+
+    monkeypatch.setattr(numerical, "solve_ik", counting)
+    follow_path(numerical, path.poses, path.t, max_branches=1, knot_spacing=spacing)
+    duration = path.t[-1]
+    after = sizes[sizes.index(1):]  # after the IK of the first pose: one start, knot by knot
+    sequential = [s for s in after if s == 1]
+    coarse = COARSE_KNOT_SPACING_S if spacing < COARSE_KNOT_SPACING_S else spacing
+    assert abs(len(sequential) - duration / coarse) <= 1.5
+    batches = [s for s in after if s > 1]
+    assert batches[-1] == len(path.t)
+    if spacing < COARSE_KNOT_SPACING_S:
+        assert len(batches) == 2 and abs(batches[0] - duration / spacing) <= 2.5
+    else:
+        assert len(batches) == 1
