@@ -153,3 +153,40 @@ def test_non_finite_torques_are_an_invalid_model(robot_by_name, task):
     assert ev.reasons[0].message == ("the torques are not finite (check the payload and the "
                                      "model's inertials)")
     assert ev.min_clearance_m is None and ev.min_cycle_time_s is None
+
+
+def test_a_time_optimal_timing_within_the_limits_needs_no_warning(ur10):
+    assert ur10.time_optimal.within_limits()
+    assert not [w for w in ur10.warnings if "time-optimal" in w]
+
+
+def test_dwells_are_kept_when_the_motion_is_sped_up(robot_by_name, task):
+    """The scaled cycle time runs the moves s times faster and keeps every dwell."""
+    ur10 = robot_by_name("ur10")
+    dwelling = dynsim.load_task("default")
+    assert dwelling.dwell.sum() > 0.1
+    moving = _quick(ur10, task, optimal=False)
+    both = _quick(ur10, dwelling, optimal=False)
+    assert both.speed_scale == pytest.approx(moving.speed_scale, rel=1e-12)
+    assert both.speed_scale > 1.1  # faster than specified
+    assert both.scaled_cycle_time_s - moving.scaled_cycle_time_s == pytest.approx(
+        dwelling.dwell[1:].sum(), rel=1e-12)
+
+
+def test_a_path_exactly_at_a_speed_limit_runs_at_the_task_s_timing(robot_by_name, task):
+    """Give the joint that binds the speed-up exactly its peak speed as its limit: the
+    speed-up is exactly 1 and the scaled cycle time the task's own."""
+    from dynsim.evaluation.cycle_time import refine_peak
+
+    ur10 = robot_by_name("ur10")
+    free = _quick(ur10, task, optimal=False)
+    joint, kind = free.scaled_binding.split()
+    assert kind == "speed" and free.speed_scale > 1.0
+    j = ur10.joint_names.index(joint)
+    speed = np.abs(free.motion.qd[:, j])
+    peak = refine_peak(free.motion.t, free.motion.segment, speed, int(np.argmax(speed)))
+    limits = ur10.velocity_limits.copy()
+    limits[j] = peak
+    exact = _quick(ur10.with_limits(velocity_limits=limits), task, optimal=False)
+    assert exact.speed_scale == 1.0 and exact.feasible
+    assert exact.scaled_cycle_time_s == exact.nominal_cycle_time_s
