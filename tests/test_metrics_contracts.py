@@ -190,3 +190,34 @@ def test_a_path_exactly_at_a_speed_limit_runs_at_the_task_s_timing(robot_by_name
     exact = _quick(ur10.with_limits(velocity_limits=limits), task, optimal=False)
     assert exact.speed_scale == 1.0 and exact.feasible
     assert exact.scaled_cycle_time_s == exact.nominal_cycle_time_s
+
+
+@pytest.mark.parametrize(("motor", "cause"), [
+    (True, "gravity, payload and Coulomb friction"), (False, "gravity and payload")])
+def test_a_static_torque_over_a_limit_names_its_causes_joint_and_time(robot_by_name, task,
+                                                                      motor, cause):
+    ev = _quick(robot_by_name("stanford_arm"), task, motor=motor, optimal=False)
+    reason = ev.reasons[0]
+    assert reason.kind == "static torque" and reason.time_s in ev.motion.t
+    assert reason.message == (f"{cause} alone need {reason.value:.1%} of {reason.joint}'s "
+                              f"torque limit at t = {reason.time_s:.2f} s: infeasible at any "
+                              "speed")
+
+
+def test_limit_reasons_give_the_refined_peaks_the_worst_first(robot_by_name, task):
+    """Each joint over a limit is one reason whose value is that joint's peak ratio as the
+    row reports it (refined between samples, above the largest sample)."""
+    ur10 = robot_by_name("ur10")
+    weak = ur10.with_limits(velocity_limits=0.3 * ur10.velocity_limits)
+    slow = _quick(weak, task, optimal=False)
+    over = [r for r in slow.reasons if r.kind in ("torque", "speed")]
+    assert len(over) >= 3
+    values = [r.value for r in over]
+    assert values == sorted(values, reverse=True)
+    for r in over:
+        j = ur10.joint_names.index(r.joint)
+        ratio = slow.peak_speed_ratio if r.kind == "speed" else slow.peak_torque_ratio
+        assert r.value == ratio[j]
+    speed = [r for r in over if r.kind == "speed"][0]
+    j = ur10.joint_names.index(speed.joint)
+    assert speed.value > np.abs(slow.motion.qd[:, j]).max() / weak.velocity_limits[j]
