@@ -75,15 +75,15 @@ def test_an_unreachable_row_has_no_numbers(robot_by_name, task):
 
 def test_the_cycle_time_is_the_time_optimal_one_with_the_drives_and_the_margin(
         robot_by_name, task):
+    """The PUMA's drive model changes its time-optimal timing (tests/test_time_optimal.py):
+    the evaluation's is the one with the drives, at the task's margin."""
     puma = robot_by_name("puma560")
     held = replace(task, limit_margin=0.9, speed=0.3 * task.speed)
-    for motor in (True, False):
-        ev = _quick(puma, held, motor=motor)
-        best = time_optimal(puma, ev.motion, motor, 0.9)
-        assert ev.cycle_time_method == "time-optimal"
-        assert (ev.min_cycle_time_s, ev.binding) == (best.cycle_time_s, best.binding)
-        assert ev.min_cycle_time_s <= ev.scaled_cycle_time_s
-    assert best.cycle_time_s != time_optimal(puma, ev.motion, True, 0.9).cycle_time_s
+    ev = _quick(puma, held)
+    best = time_optimal(puma, ev.motion, True, 0.9)
+    assert ev.cycle_time_method == "time-optimal"
+    assert (ev.min_cycle_time_s, ev.binding) == (best.cycle_time_s, best.binding)
+    assert ev.min_cycle_time_s <= ev.scaled_cycle_time_s
 
 
 def test_a_failed_time_optimal_solve_falls_back_to_the_scaled_time(robot_by_name, task,
