@@ -221,3 +221,17 @@ def test_limit_reasons_give_the_refined_peaks_the_worst_first(robot_by_name, tas
     speed = [r for r in over if r.kind == "speed"][0]
     j = ur10.joint_names.index(speed.joint)
     assert speed.value > np.abs(slow.motion.qd[:, j]).max() / weak.velocity_limits[j]
+
+
+def test_missing_limits_are_named_by_kind_and_joint(robot_by_name, task):
+    ur5 = robot_by_name("ur5")
+    effort, velocity = ur5.effort_limits.copy(), ur5.velocity_limits.copy()
+    effort[[0, 2]] = np.inf
+    velocity[4] = np.inf
+    names = ur5.joint_names
+    ev = _quick(ur5.with_limits(effort_limits=effort, velocity_limits=velocity), task)
+    assert [(r.kind, r.message) for r in ev.reasons] == [
+        ("unknown limits", f"no effort limit for {names[0]}, {names[2]} in the model: the "
+         "robot cannot be held against it"),
+        ("unknown limits", f"no velocity limit for {names[4]} in the model: the robot cannot "
+         "be held against it")]
