@@ -116,9 +116,9 @@ def test_a_sample_without_a_bound_counts_as_twice_the_least_one():
     from dynsim.evaluation.cycle_time import refine_least
 
     t, seg = np.linspace(0.0, 1.0, 5), np.zeros(5, dtype=int)
-    y = np.array([3.0, np.inf, 1.0, 1.5, 2.0])
-    stand_in = np.where(np.isfinite(y), y, 2.0)
-    assert refine_least(t, seg, y, 2) == refine_least(t, seg, stand_in, 2) < 1.0
+    y = np.array([3.0, np.inf, 0.8, 1.2, 2.0])
+    stand_in = np.where(np.isfinite(y), y, 1.6)
+    assert refine_least(t, seg, y, 2) == refine_least(t, seg, stand_in, 2) < 0.8
 
 
 def test_a_peak_next_to_the_last_sample_or_after_a_rest_is_refined():
