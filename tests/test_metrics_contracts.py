@@ -235,3 +235,42 @@ def test_missing_limits_are_named_by_kind_and_joint(robot_by_name, task):
          "robot cannot be held against it"),
         ("unknown limits", f"no velocity limit for {names[4]} in the model: the robot cannot "
          "be held against it")]
+
+
+def test_a_short_move_s_rms_is_its_time_average(robot_by_name, task):
+    """A 0.45 s move, sampled unevenly at its phase switches: the rms ratio is the
+    time average, not the per-sample mean."""
+    ur10 = robot_by_name("ur10")
+    ev = _quick(ur10, replace(task, waypoints=task.waypoints[:2], dwell=np.zeros(2)),
+                optimal=False)
+    t, ratio = ev.motion.t, ev.torques / ur10.effort_limits
+    assert t[-1] < 1.0
+    mean_square = np.trapezoid(ratio**2, t, axis=0) / t[-1]
+    np.testing.assert_allclose(ev.rms_torque_ratio, np.sqrt(mean_square), rtol=1e-12)
+    assert np.abs(np.sqrt(np.mean(ratio**2, axis=0)) / ev.rms_torque_ratio - 1).max() > 1e-4
+
+
+def test_a_task_that_does_not_move_is_its_one_sample(robot_by_name, task):
+    ur10 = robot_by_name("ur10")
+    still = replace(task, waypoints=np.stack([task.waypoints[0]] * 2), dwell=np.zeros(2))
+    ev = _quick(ur10, still, optimal=False)
+    assert ev.motion.t.tolist() == [0.0] and ev.feasible
+    ratio = np.abs(ev.torques[0]) / ur10.effort_limits
+    np.testing.assert_array_equal(ev.rms_torque_ratio, ratio)
+    np.testing.assert_array_equal(ev.peak_torque_ratio, ratio)
+
+
+def test_model_disagreement_states_the_residual_and_the_gate(robot_by_name, task):
+    from dynsim.evaluation.metrics import CROSSCHECK_GATE
+
+    ur5 = robot_by_name("ur5")
+    heavier = replace(ur5.chain, masses=ur5.chain.masses * 1.01)  # hand model 1 % off
+    ev = evaluate(Robot(heavier, ur5.urdf_path, ur5.tool_frame, tool=ur5.tool,
+                        reach_m=ur5.reach_m, payload_kg=5.0), task, collisions=False,
+                  optimal=False)
+    (reason,) = [r for r in ev.reasons if r.kind == "model disagreement"]
+    residual = ev.crosscheck_tau_rel_error
+    assert residual > CROSSCHECK_GATE and reason.value == residual
+    assert (reason.time_s, reason.joint) == (None, None)
+    assert reason.message == (f"the hand and Pinocchio torques differ by {residual:.2g} "
+                              "(relative) > 1e-06: the model cannot be trusted")
