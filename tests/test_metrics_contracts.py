@@ -274,3 +274,32 @@ def test_model_disagreement_states_the_residual_and_the_gate(robot_by_name, task
     assert (reason.time_s, reason.joint) == (None, None)
     assert reason.message == (f"the hand and Pinocchio torques differ by {residual:.2g} "
                               "(relative) > 1e-06: the model cannot be trusted")
+
+
+def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, task):
+    """The reason is the planner's own finding (without the robot's name in front), with its
+    time and position error; the evaluation still names the robot, its joints, its drive
+    model and the data warnings."""
+    from dynsim.errors import UnreachableError
+
+    ur10 = robot_by_name("ur10")
+    unrated = Robot(ur10.chain, ur10.urdf_path, ur10.tool_frame, tool=ur10.tool,
+                    reach_m=ur10.reach_m)
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.0]
+    with pytest.raises(UnreachableError) as info:
+        metrics.plan(unrated, task, base=far)
+    ev = evaluate(unrated, task, base=far)
+    (reason,) = ev.reasons
+    assert str(info.value).startswith(f"{ur10.name}: ")
+    assert reason.message == str(info.value).removeprefix(f"{ur10.name}: ")
+    assert (reason.kind, reason.time_s, reason.joint, reason.value) == (
+        "unreachable", info.value.time, None, info.value.position_error)
+    assert info.value.time is not None and info.value.position_error > 0.1
+    assert (ev.robot, ev.joint_names, ev.drive_model) == (ur10.name, ur10.joint_names,
+                                                          "rigid body")
+    assert any("no rated payload" in w for w in ev.warnings)
+
+
+def test_the_evaluation_checks_collisions_by_default(ur10):
+    assert ur10.min_clearance_m is not None and ur10.min_clearance_m > 0
