@@ -37,6 +37,12 @@ def ur10(robot_by_name, task):
     return evaluate(robot_by_name("ur10"), task)
 
 
+@pytest.fixture(scope="module")
+def ur10_limits(robot_by_name, task):
+    """The UR10 held against its limits only (no cross-check, collisions or TOPP)."""
+    return _quick(robot_by_name("ur10"), task, optimal=False)
+
+
 def _quick(robot, task, **kwargs):
     return evaluate(robot, task, crosscheck=False, collisions=False, **kwargs)
 
@@ -54,6 +60,7 @@ def test_the_ranking_row_carries_every_result(ur10):
                            "time_optimal_limit_ratio", *PER_JOINT}:
         assert row[key] == getattr(ur10, key), key
     assert row["name"] == "ur10" and row["warnings"] == list(ur10.warnings)
+    assert ur10.task == "palletising"
     assert row["reasons"] == [r.to_dict() for r in ur10.reasons]
     assert row["time_optimal_limit_ratio"] == ur10.time_optimal.max_limit_ratio
     for key in PER_JOINT:
@@ -148,8 +155,8 @@ def test_non_finite_torques_are_an_invalid_model(robot_by_name, task):
     masses[2] = np.nan
     broken = Robot(replace(ur5.chain, masses=masses), ur5.urdf_path, ur5.tool_frame,
                    tool=ur5.tool, reach_m=ur5.reach_m, payload_kg=5.0)
-    ev = evaluate(broken, task, crosscheck=False)
-    assert [r.kind for r in ev.reasons] == ["invalid"]
+    ev = evaluate(broken, replace(task, payload_mass=7.0), crosscheck=False)
+    assert [r.kind for r in ev.reasons] == ["invalid"]  # nothing else is judged (7 kg > 5)
     assert ev.reasons[0].message == ("the torques are not finite (check the payload and the "
                                      "model's inertials)")
     assert ev.min_clearance_m is None and ev.min_cycle_time_s is None
@@ -160,12 +167,12 @@ def test_a_time_optimal_timing_within_the_limits_needs_no_warning(ur10):
     assert not [w for w in ur10.warnings if "time-optimal" in w]
 
 
-def test_dwells_are_kept_when_the_motion_is_sped_up(robot_by_name, task):
+def test_dwells_are_kept_when_the_motion_is_sped_up(robot_by_name, task, ur10_limits):
     """The scaled cycle time runs the moves s times faster and keeps every dwell."""
     ur10 = robot_by_name("ur10")
     dwelling = dynsim.load_task("default")
     assert dwelling.dwell.sum() > 0.1
-    moving = _quick(ur10, task, optimal=False)
+    moving = ur10_limits
     both = _quick(ur10, dwelling, optimal=False)
     assert both.speed_scale == pytest.approx(moving.speed_scale, rel=1e-12)
     assert both.speed_scale > 1.1  # faster than specified
@@ -173,13 +180,14 @@ def test_dwells_are_kept_when_the_motion_is_sped_up(robot_by_name, task):
         dwelling.dwell[1:].sum(), rel=1e-12)
 
 
-def test_a_path_exactly_at_a_speed_limit_runs_at_the_task_s_timing(robot_by_name, task):
+def test_a_path_exactly_at_a_speed_limit_runs_at_the_task_s_timing(robot_by_name, task,
+                                                                 ur10_limits):
     """Give the joint that binds the speed-up exactly its peak speed as its limit: the
     speed-up is exactly 1 and the scaled cycle time the task's own."""
     from dynsim.evaluation.cycle_time import refine_peak
 
     ur10 = robot_by_name("ur10")
-    free = _quick(ur10, task, optimal=False)
+    free = ur10_limits
     joint, kind = free.scaled_binding.split()
     assert kind == "speed" and free.speed_scale > 1.0
     j = ur10.joint_names.index(joint)
@@ -199,6 +207,7 @@ def test_a_static_torque_over_a_limit_names_its_causes_joint_and_time(robot_by_n
     ev = _quick(robot_by_name("stanford_arm"), task, motor=motor, optimal=False)
     reason = ev.reasons[0]
     assert reason.kind == "static torque" and reason.time_s in ev.motion.t
+    assert (ev.min_cycle_time_s, ev.cycle_time_method) == (None, None)
     assert reason.message == (f"{cause} alone need {reason.value:.1%} of {reason.joint}'s "
                               f"torque limit at t = {reason.time_s:.2f} s: infeasible at any "
                               "speed")
@@ -229,7 +238,8 @@ def test_missing_limits_are_named_by_kind_and_joint(robot_by_name, task):
     effort[[0, 2]] = np.inf
     velocity[4] = np.inf
     names = ur5.joint_names
-    ev = _quick(ur5.with_limits(effort_limits=effort, velocity_limits=velocity), task)
+    ev = _quick(ur5.with_limits(effort_limits=effort, velocity_limits=velocity),
+                replace(task, payload_mass=7.0))  # over the 5 kg rating: not judged either
     assert [(r.kind, r.message) for r in ev.reasons] == [
         ("unknown limits", f"no effort limit for {names[0]}, {names[2]} in the model: the "
          "robot cannot be held against it"),
@@ -260,20 +270,70 @@ def test_a_task_that_does_not_move_is_its_one_sample(robot_by_name, task):
     np.testing.assert_array_equal(ev.peak_torque_ratio, ratio)
 
 
-def test_model_disagreement_states_the_residual_and_the_gate(robot_by_name, task):
+def test_model_disagreement_states_the_relative_residual_and_the_gate(robot_by_name, task):
+    """A hand model 1 % heavier: the residual is relative (the same for the motion run ten
+    times slower without gravity, where every torque is under 1 N·m), the reason states it,
+    and the limits are still judged (here the 7 kg payload over the 5 kg rating)."""
     from dynsim.evaluation.metrics import CROSSCHECK_GATE
 
     ur5 = robot_by_name("ur5")
-    heavier = replace(ur5.chain, masses=ur5.chain.masses * 1.01)  # hand model 1 % off
-    ev = evaluate(Robot(heavier, ur5.urdf_path, ur5.tool_frame, tool=ur5.tool,
-                        reach_m=ur5.reach_m, payload_kg=5.0), task, collisions=False,
-                  optimal=False)
-    (reason,) = [r for r in ev.reasons if r.kind == "model disagreement"]
-    residual = ev.crosscheck_tau_rel_error
-    assert residual > CROSSCHECK_GATE and reason.value == residual
-    assert (reason.time_s, reason.joint) == (None, None)
+    heavier = Robot(replace(ur5.chain, masses=ur5.chain.masses * 1.01), ur5.urdf_path,
+                    ur5.tool_frame, tool=ur5.tool, reach_m=ur5.reach_m, payload_kg=5.0)
+    zero_g = (0.0, 0.0, 0.0)
+    heavy = replace(task, payload_mass=7.0)
+    slow = replace(heavy, speed=0.1 * task.speed, accel=0.01 * task.accel,
+                   angular_speed=0.1 * task.angular_speed,
+                   angular_accel=0.01 * task.angular_accel)
+    fast, crawl = (evaluate(heavier, t, gravity=zero_g, collisions=False, optimal=False)
+                   for t in (heavy, slow))
+    assert np.abs(crawl.torques).max() < 1.0
+    residual = fast.crosscheck_tau_rel_error
+    assert 1e-4 < residual < 0.02 and residual > CROSSCHECK_GATE
+    assert crawl.crosscheck_tau_rel_error == pytest.approx(residual, rel=1e-6)
+    (reason,) = [r for r in fast.reasons if r.kind == "model disagreement"]
+    assert (reason.time_s, reason.joint, reason.value) == (None, None, residual)
     assert reason.message == (f"the hand and Pinocchio torques differ by {residual:.2g} "
                               "(relative) > 1e-06: the model cannot be trusted")
+    assert "payload" in [r.kind for r in fast.reasons]
+
+
+def test_a_tilted_base_is_cross_checked_with_gravity_in_its_own_axes(robot_by_name, task):
+    from dynsim.spatial import pose_to_matrix
+
+    tilted = pose_to_matrix([0.0, 0.0, 0.0], np.radians([10.0, -5.0, 0.0]))
+    ev = evaluate(robot_by_name("ur10"), task, base=tilted, collisions=False, optimal=False)
+    assert "unreachable" not in [r.kind for r in ev.reasons]
+    assert not np.allclose(ev.motion.gravity, (0.0, 0.0, -9.81))
+    assert ev.crosscheck_tau_rel_error < 1e-9
+
+
+def test_the_joint_limit_margin_is_the_nearest_limit_over_the_range(robot_by_name, task,
+                                                                  ur10_limits):
+    """Limits 0.2 rad below and 0.3 rad above each joint's travel on this path: the margin
+    is 0.2 over the widest range; a continuous joint (no limits) does not count."""
+    ur10 = robot_by_name("ur10")
+    q = ur10_limits.motion.q
+    lower, upper = q.min(axis=0) - 0.2, q.max(axis=0) + 0.3
+    lower[5], upper[5] = -np.inf, np.inf
+    ev = _quick(ur10.with_limits(lower=lower, upper=upper), task, optimal=False)
+    span = (upper - lower)[:5]
+    assert ev.joint_limit_margin == pytest.approx(0.2 / span.max(), rel=1e-12)
+
+
+def test_nothing_binds_a_robot_without_any_limit(robot_by_name, task):
+    ur5 = robot_by_name("ur5")
+    free = ur5.with_limits(effort_limits=np.full(6, np.inf), velocity_limits=np.full(6, np.inf))
+    ev = _quick(free, task, optimal=False)
+    assert ev.speed_scale == np.inf and ev.scaled_binding is None
+    assert (ev.min_cycle_time_s, ev.cycle_time_method) == (None, None)
+
+
+def test_the_torque_limits_are_held_at_the_task_margin(robot_by_name, task, ur10_limits):
+    full = ur10_limits
+    half = _quick(robot_by_name("ur10"), replace(task, limit_margin=0.5), optimal=False)
+    np.testing.assert_allclose(half.peak_torque_ratio, 2.0 * full.peak_torque_ratio,
+                               rtol=1e-12)
+    np.testing.assert_allclose(half.peak_speed_ratio, 2.0 * full.peak_speed_ratio, rtol=1e-12)
 
 
 def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, task):
