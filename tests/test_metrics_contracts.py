@@ -61,6 +61,9 @@ def test_the_ranking_row_carries_every_result(ur10):
         assert row[key] == getattr(ur10, key), key
     assert row["name"] == "ur10" and row["warnings"] == list(ur10.warnings)
     assert ur10.task == "palletising"
+    # the least Yoshikawa measure and inverse condition number along the path
+    assert ur10.min_manipulability == ur10.motion.manipulability.min() > 0
+    assert ur10.min_conditioning == ur10.motion.conditioning.min() > 0
     assert row["reasons"] == [r.to_dict() for r in ur10.reasons]
     assert row["time_optimal_limit_ratio"] == ur10.time_optimal.max_limit_ratio
     for key in PER_JOINT:
@@ -318,6 +321,8 @@ def test_the_joint_limit_margin_is_the_nearest_limit_over_the_range(robot_by_nam
     ev = _quick(ur10.with_limits(lower=lower, upper=upper), task, optimal=False)
     span = (upper - lower)[:5]
     assert ev.joint_limit_margin == pytest.approx(0.2 / span.max(), rel=1e-12)
+    endless = ur10.with_limits(lower=np.full(6, -np.inf), upper=np.full(6, np.inf))
+    assert _quick(endless, task, optimal=False).joint_limit_margin is None
 
 
 def test_nothing_binds_a_robot_without_any_limit(robot_by_name, task):
@@ -334,6 +339,7 @@ def test_the_torque_limits_are_held_at_the_task_margin(robot_by_name, task, ur10
     np.testing.assert_allclose(half.peak_torque_ratio, 2.0 * full.peak_torque_ratio,
                                rtol=1e-12)
     np.testing.assert_allclose(half.peak_speed_ratio, 2.0 * full.peak_speed_ratio, rtol=1e-12)
+    assert (half.limit_margin, full.limit_margin) == (0.5, 1.0)
 
 
 def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, task):
@@ -358,7 +364,8 @@ def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, ta
     assert info.value.time is not None and info.value.position_error > 0.1
     assert (ev.robot, ev.joint_names, ev.drive_model) == (ur10.name, ur10.joint_names,
                                                           "rigid body")
-    assert any("no rated payload" in w for w in ev.warnings)
+    assert ("no rated payload in the data: the payload is held against the torque limits "
+            "only") in ev.warnings
 
 
 def test_the_evaluation_checks_collisions_by_default(ur10):
