@@ -37,6 +37,12 @@ def ur10(robot_by_name, task):
     return evaluate(robot_by_name("ur10"), task)
 
 
+@pytest.fixture(scope="module")
+def ur10_limits(robot_by_name, task):
+    """The UR10 held against its limits only (no cross-check, collisions or TOPP)."""
+    return _quick(robot_by_name("ur10"), task, optimal=False)
+
+
 def _quick(robot, task, **kwargs):
     return evaluate(robot, task, crosscheck=False, collisions=False, **kwargs)
 
@@ -54,6 +60,10 @@ def test_the_ranking_row_carries_every_result(ur10):
                            "time_optimal_limit_ratio", *PER_JOINT}:
         assert row[key] == getattr(ur10, key), key
     assert row["name"] == "ur10" and row["warnings"] == list(ur10.warnings)
+    assert ur10.task == "palletising"
+    # the least Yoshikawa measure and inverse condition number along the path
+    assert ur10.min_manipulability == ur10.motion.manipulability.min() > 0
+    assert ur10.min_conditioning == ur10.motion.conditioning.min() > 0
     assert row["reasons"] == [r.to_dict() for r in ur10.reasons]
     assert row["time_optimal_limit_ratio"] == ur10.time_optimal.max_limit_ratio
     for key in PER_JOINT:
@@ -75,15 +85,15 @@ def test_an_unreachable_row_has_no_numbers(robot_by_name, task):
 
 def test_the_cycle_time_is_the_time_optimal_one_with_the_drives_and_the_margin(
         robot_by_name, task):
+    """The PUMA's drive model changes its time-optimal timing (tests/test_time_optimal.py):
+    the evaluation's is the one with the drives, at the task's margin."""
     puma = robot_by_name("puma560")
     held = replace(task, limit_margin=0.9, speed=0.3 * task.speed)
-    for motor in (True, False):
-        ev = _quick(puma, held, motor=motor)
-        best = time_optimal(puma, ev.motion, motor, 0.9)
-        assert ev.cycle_time_method == "time-optimal"
-        assert (ev.min_cycle_time_s, ev.binding) == (best.cycle_time_s, best.binding)
-        assert ev.min_cycle_time_s <= ev.scaled_cycle_time_s
-    assert best.cycle_time_s != time_optimal(puma, ev.motion, True, 0.9).cycle_time_s
+    ev = _quick(puma, held)
+    best = time_optimal(puma, ev.motion, True, 0.9)
+    assert ev.cycle_time_method == "time-optimal"
+    assert (ev.min_cycle_time_s, ev.binding) == (best.cycle_time_s, best.binding)
+    assert ev.min_cycle_time_s <= ev.scaled_cycle_time_s
 
 
 def test_a_failed_time_optimal_solve_falls_back_to_the_scaled_time(robot_by_name, task,
@@ -148,8 +158,215 @@ def test_non_finite_torques_are_an_invalid_model(robot_by_name, task):
     masses[2] = np.nan
     broken = Robot(replace(ur5.chain, masses=masses), ur5.urdf_path, ur5.tool_frame,
                    tool=ur5.tool, reach_m=ur5.reach_m, payload_kg=5.0)
-    ev = evaluate(broken, task, crosscheck=False)
-    assert [r.kind for r in ev.reasons] == ["invalid"]
+    ev = evaluate(broken, replace(task, payload_mass=7.0), crosscheck=False)
+    assert [r.kind for r in ev.reasons] == ["invalid"]  # nothing else is judged (7 kg > 5)
     assert ev.reasons[0].message == ("the torques are not finite (check the payload and the "
                                      "model's inertials)")
     assert ev.min_clearance_m is None and ev.min_cycle_time_s is None
+
+
+def test_a_time_optimal_timing_within_the_limits_needs_no_warning(ur10):
+    assert ur10.time_optimal.within_limits()
+    assert not [w for w in ur10.warnings if "time-optimal" in w]
+
+
+def test_dwells_are_kept_when_the_motion_is_sped_up(robot_by_name, task, ur10_limits):
+    """The scaled cycle time runs the moves s times faster and keeps every dwell."""
+    ur10 = robot_by_name("ur10")
+    dwelling = dynsim.load_task("default")
+    assert dwelling.dwell.sum() > 0.1
+    moving = ur10_limits
+    both = _quick(ur10, dwelling, optimal=False)
+    assert both.speed_scale == pytest.approx(moving.speed_scale, rel=1e-12)
+    assert both.speed_scale > 1.1  # faster than specified
+    assert both.scaled_cycle_time_s - moving.scaled_cycle_time_s == pytest.approx(
+        dwelling.dwell[1:].sum(), rel=1e-12)
+
+
+def test_a_path_exactly_at_a_speed_limit_runs_at_the_task_s_timing(robot_by_name, task,
+                                                                 ur10_limits):
+    """Give the joint that binds the speed-up exactly its peak speed as its limit: the
+    speed-up is exactly 1 and the scaled cycle time the task's own."""
+    from dynsim.evaluation.cycle_time import refine_peak
+
+    ur10 = robot_by_name("ur10")
+    free = ur10_limits
+    joint, kind = free.scaled_binding.split()
+    assert kind == "speed" and free.speed_scale > 1.0
+    j = ur10.joint_names.index(joint)
+    speed = np.abs(free.motion.qd[:, j])
+    peak = refine_peak(free.motion.t, free.motion.segment, speed, int(np.argmax(speed)))
+    limits = ur10.velocity_limits.copy()
+    limits[j] = peak
+    exact = _quick(ur10.with_limits(velocity_limits=limits), task, optimal=False)
+    assert exact.speed_scale == 1.0 and exact.feasible
+    assert exact.scaled_cycle_time_s == exact.nominal_cycle_time_s
+
+
+@pytest.mark.parametrize(("motor", "cause"), [
+    (True, "gravity, payload and Coulomb friction"), (False, "gravity and payload")])
+def test_a_static_torque_over_a_limit_names_its_causes_joint_and_time(robot_by_name, task,
+                                                                      motor, cause):
+    ev = _quick(robot_by_name("stanford_arm"), task, motor=motor, optimal=False)
+    reason = ev.reasons[0]
+    assert reason.kind == "static torque" and reason.time_s in ev.motion.t
+    assert (ev.min_cycle_time_s, ev.cycle_time_method) == (None, None)
+    assert reason.message == (f"{cause} alone need {reason.value:.1%} of {reason.joint}'s "
+                              f"torque limit at t = {reason.time_s:.2f} s: infeasible at any "
+                              "speed")
+
+
+def test_limit_reasons_give_the_refined_peaks_the_worst_first(robot_by_name, task):
+    """Each joint over a limit is one reason whose value is that joint's peak ratio as the
+    row reports it (refined between samples, above the largest sample)."""
+    ur10 = robot_by_name("ur10")
+    weak = ur10.with_limits(velocity_limits=0.3 * ur10.velocity_limits)
+    slow = _quick(weak, task, optimal=False)
+    over = [r for r in slow.reasons if r.kind in ("torque", "speed")]
+    assert len(over) >= 3
+    values = [r.value for r in over]
+    assert values == sorted(values, reverse=True)
+    for r in over:
+        j = ur10.joint_names.index(r.joint)
+        ratio = slow.peak_speed_ratio if r.kind == "speed" else slow.peak_torque_ratio
+        assert r.value == ratio[j]
+    speed = [r for r in over if r.kind == "speed"][0]
+    j = ur10.joint_names.index(speed.joint)
+    assert speed.value > np.abs(slow.motion.qd[:, j]).max() / weak.velocity_limits[j]
+
+
+def test_missing_limits_are_named_by_kind_and_joint(robot_by_name, task):
+    ur5 = robot_by_name("ur5")
+    effort, velocity = ur5.effort_limits.copy(), ur5.velocity_limits.copy()
+    effort[[0, 2]] = np.inf
+    velocity[4] = np.inf
+    names = ur5.joint_names
+    ev = _quick(ur5.with_limits(effort_limits=effort, velocity_limits=velocity),
+                replace(task, payload_mass=7.0))  # over the 5 kg rating: not judged either
+    assert [(r.kind, r.message) for r in ev.reasons] == [
+        ("unknown limits", f"no effort limit for {names[0]}, {names[2]} in the model: the "
+         "robot cannot be held against it"),
+        ("unknown limits", f"no velocity limit for {names[4]} in the model: the robot cannot "
+         "be held against it")]
+
+
+def test_a_short_move_s_rms_is_its_time_average(robot_by_name, task):
+    """A 0.45 s move, sampled unevenly at its phase switches: the rms ratio is the
+    time average, not the per-sample mean."""
+    ur10 = robot_by_name("ur10")
+    ev = _quick(ur10, replace(task, waypoints=task.waypoints[:2], dwell=np.zeros(2)),
+                optimal=False)
+    t, ratio = ev.motion.t, ev.torques / ur10.effort_limits
+    assert t[-1] < 1.0
+    mean_square = np.trapezoid(ratio**2, t, axis=0) / t[-1]
+    np.testing.assert_allclose(ev.rms_torque_ratio, np.sqrt(mean_square), rtol=1e-12)
+    assert np.abs(np.sqrt(np.mean(ratio**2, axis=0)) / ev.rms_torque_ratio - 1).max() > 1e-4
+
+
+def test_a_task_that_does_not_move_is_its_one_sample(robot_by_name, task):
+    ur10 = robot_by_name("ur10")
+    still = replace(task, waypoints=np.stack([task.waypoints[0]] * 2), dwell=np.zeros(2))
+    ev = _quick(ur10, still, optimal=False)
+    assert ev.motion.t.tolist() == [0.0] and ev.feasible
+    ratio = np.abs(ev.torques[0]) / ur10.effort_limits
+    np.testing.assert_array_equal(ev.rms_torque_ratio, ratio)
+    np.testing.assert_array_equal(ev.peak_torque_ratio, ratio)
+
+
+def test_model_disagreement_states_the_relative_residual_and_the_gate(robot_by_name, task):
+    """A hand model 1 % heavier: the residual is relative (the same for the motion run ten
+    times slower without gravity, where every torque is under 1 N·m), the reason states it,
+    and the limits are still judged (here the 7 kg payload over the 5 kg rating)."""
+    from dynsim.evaluation.metrics import CROSSCHECK_GATE
+
+    ur5 = robot_by_name("ur5")
+    heavier = Robot(replace(ur5.chain, masses=ur5.chain.masses * 1.01), ur5.urdf_path,
+                    ur5.tool_frame, tool=ur5.tool, reach_m=ur5.reach_m, payload_kg=5.0)
+    zero_g = (0.0, 0.0, 0.0)
+    heavy = replace(task, payload_mass=7.0)
+    slow = replace(heavy, speed=0.1 * task.speed, accel=0.01 * task.accel,
+                   angular_speed=0.1 * task.angular_speed,
+                   angular_accel=0.01 * task.angular_accel)
+    fast, crawl = (evaluate(heavier, t, gravity=zero_g, collisions=False, optimal=False)
+                   for t in (heavy, slow))
+    assert np.abs(crawl.torques).max() < 1.0
+    residual = fast.crosscheck_tau_rel_error
+    assert 1e-4 < residual < 0.02 and residual > CROSSCHECK_GATE
+    assert crawl.crosscheck_tau_rel_error == pytest.approx(residual, rel=1e-6)
+    (reason,) = [r for r in fast.reasons if r.kind == "model disagreement"]
+    assert (reason.time_s, reason.joint, reason.value) == (None, None, residual)
+    assert reason.message == (f"the hand and Pinocchio torques differ by {residual:.2g} "
+                              "(relative) > 1e-06: the model cannot be trusted")
+    assert "payload" in [r.kind for r in fast.reasons]
+
+
+def test_a_tilted_base_is_cross_checked_with_gravity_in_its_own_axes(robot_by_name, task):
+    from dynsim.spatial import pose_to_matrix
+
+    tilted = pose_to_matrix([0.0, 0.0, 0.0], np.radians([10.0, -5.0, 0.0]))
+    ev = evaluate(robot_by_name("ur10"), task, base=tilted, collisions=False, optimal=False)
+    assert "unreachable" not in [r.kind for r in ev.reasons]
+    assert not np.allclose(ev.motion.gravity, (0.0, 0.0, -9.81))
+    assert ev.crosscheck_tau_rel_error < 1e-9
+
+
+def test_the_joint_limit_margin_is_the_nearest_limit_over_the_range(robot_by_name, task,
+                                                                  ur10_limits):
+    """Limits 0.2 rad below and 0.3 rad above each joint's travel on this path: the margin
+    is 0.2 over the widest range; a continuous joint (no limits) does not count."""
+    ur10 = robot_by_name("ur10")
+    q = ur10_limits.motion.q
+    lower, upper = q.min(axis=0) - 0.2, q.max(axis=0) + 0.3
+    lower[5], upper[5] = -np.inf, np.inf
+    ev = _quick(ur10.with_limits(lower=lower, upper=upper), task, optimal=False)
+    span = (upper - lower)[:5]
+    assert ev.joint_limit_margin == pytest.approx(0.2 / span.max(), rel=1e-12)
+    endless = ur10.with_limits(lower=np.full(6, -np.inf), upper=np.full(6, np.inf))
+    assert _quick(endless, task, optimal=False).joint_limit_margin is None
+
+
+def test_nothing_binds_a_robot_without_any_limit(robot_by_name, task):
+    ur5 = robot_by_name("ur5")
+    free = ur5.with_limits(effort_limits=np.full(6, np.inf), velocity_limits=np.full(6, np.inf))
+    ev = _quick(free, task, optimal=False)
+    assert ev.speed_scale == np.inf and ev.scaled_binding is None
+    assert (ev.min_cycle_time_s, ev.cycle_time_method) == (None, None)
+
+
+def test_the_torque_limits_are_held_at_the_task_margin(robot_by_name, task, ur10_limits):
+    full = ur10_limits
+    half = _quick(robot_by_name("ur10"), replace(task, limit_margin=0.5), optimal=False)
+    np.testing.assert_allclose(half.peak_torque_ratio, 2.0 * full.peak_torque_ratio,
+                               rtol=1e-12)
+    np.testing.assert_allclose(half.peak_speed_ratio, 2.0 * full.peak_speed_ratio, rtol=1e-12)
+    assert (half.limit_margin, full.limit_margin) == (0.5, 1.0)
+
+
+def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, task):
+    """The reason is the planner's own finding (without the robot's name in front), with its
+    time and position error; the evaluation still names the robot, its joints, its drive
+    model and the data warnings."""
+    from dynsim.errors import UnreachableError
+
+    ur10 = robot_by_name("ur10")
+    unrated = Robot(ur10.chain, ur10.urdf_path, ur10.tool_frame, tool=ur10.tool,
+                    reach_m=ur10.reach_m)
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.0]
+    with pytest.raises(UnreachableError) as info:
+        metrics.plan(unrated, task, base=far)
+    ev = evaluate(unrated, task, base=far)
+    (reason,) = ev.reasons
+    assert str(info.value).startswith(f"{ur10.name}: ")
+    assert reason.message == str(info.value).removeprefix(f"{ur10.name}: ")
+    assert (reason.kind, reason.time_s, reason.joint, reason.value) == (
+        "unreachable", info.value.time, None, info.value.position_error)
+    assert info.value.time is not None and info.value.position_error > 0.1
+    assert (ev.robot, ev.joint_names, ev.drive_model) == (ur10.name, ur10.joint_names,
+                                                          "rigid body")
+    assert ("no rated payload in the data: the payload is held against the torque limits "
+            "only") in ev.warnings
+
+
+def test_the_evaluation_checks_collisions_by_default(ur10):
+    assert ur10.min_clearance_m is not None and ur10.min_clearance_m > 0
