@@ -354,7 +354,7 @@ def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, ta
     far = np.eye(4)
     far[:3, 3] = [3.0, 0.0, 0.0]
     with pytest.raises(UnreachableError) as info:
-        metrics.plan(unrated, task, base=far)
+        metrics.planned_motion(unrated, task, base=far)
     ev = evaluate(unrated, task, base=far)
     (reason,) = ev.reasons
     assert str(info.value).startswith(f"{ur10.name}: ")
