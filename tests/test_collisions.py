@@ -191,6 +191,42 @@ def test_the_evaluation_takes_a_collision_free_branch_where_the_nearest_collides
     assert np.array_equal(blind.motion.q, nearest.q)  # without collisions: the nearest branch
 
 
+def test_giving_up_at_a_contact_drops_only_motions_with_a_sample_in_contact(robot_by_name):
+    robot, chosen, task = default_motion(robot_by_name, "ur5")
+    nearest = dynsim.plan(robot, task)  # its upper arm goes through the table (test above)
+    assert check_motion(robot, nearest, task, give_up_at_contact=True) is None
+    assert not check_motion(robot, nearest, task).collision_free  # measured in full on request
+    fresh = replace(chosen, t=chosen.t.copy())  # the same motion, not yet checked
+    quick = check_motion(robot, fresh, task, give_up_at_contact=True)
+    full = check_motion(robot, chosen, task)
+    assert quick.collision_free and quick.min_clearance_m == full.min_clearance_m
+    assert (quick.evaluations, quick.closest) == (full.evaluations, full.closest)
+
+
+def test_the_collision_matrix_kept_on_disk_is_the_one_sampled(robot_by_name, tmp_path,
+                                                               monkeypatch):
+    from dynsim.geometry import collision_pinocchio_backend as backend
+
+    robot, motion, task = default_motion(robot_by_name, "ur5")
+    monkeypatch.setenv("DYNSIM_CACHE", str(tmp_path))
+    monkeypatch.setattr(backend, "_ALLOWED", {})
+    sampled = [p.names for p in collision_scene(robot, motion, task).pairs]  # sampled, stored
+    (stored,) = (tmp_path / "collision_pairs").glob("*.npy")
+    monkeypatch.setattr(backend, "_ALLOWED", {})
+    with monkeypatch.context() as m:  # from the disk alone: nothing is sampled
+        m.setattr(backend, "allowed_body_pairs", lambda *a: pytest.fail("sampled again"))
+        assert [p.names for p in collision_scene(robot, motion, task).pairs] == sampled
+    for junk in (b"", b"not an array", np.zeros(3).tobytes()):
+        stored.write_bytes(junk)  # an unreadable entry is sampled again, and written again
+        monkeypatch.setattr(backend, "_ALLOWED", {})
+        assert [p.names for p in collision_scene(robot, motion, task).pairs] == sampled
+    monkeypatch.setattr(backend, "_ALLOWED", {})
+    larger = replace(motion, payload=replace(motion.payload,
+                                             inertia=4.0 * motion.payload.inertia_matrix))
+    collision_scene(robot, larger, task)  # a payload box twice the size: another matrix
+    assert len(list((tmp_path / "collision_pairs").glob("*.npy"))) == 2
+
+
 def test_a_box_on_a_straight_segment_makes_the_ur5_infeasible(robot_by_name):
     robot = robot_by_name("ur5")
     clear = task_with([])

@@ -8,6 +8,9 @@ takes any executor with ``submit`` (a :class:`distributed.Client` qualifies).
 :func:`fork_map` shares a few jobs on objects already loaded here (the robots of one
 ``compare``, its figures and 3-D pages) among forked processes on the idle cores: no
 cluster to start, nothing to pickle but the results.
+
+:func:`one_blas_thread` keeps numpy's BLAS on one thread while dynsim computes (the
+evaluation, the placement search, the payload search and every CLI command).
 """
 
 from __future__ import annotations
@@ -22,6 +25,9 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from dynsim.errors import DynsimError
+
+#: The threadpoolctl controller of this process's BLAS, made on first use.
+_BLAS: Any = None
 
 #: Seconds to wait for a scheduler to answer.
 CONNECT_TIMEOUT_S = 30.0
@@ -70,6 +76,26 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         raise DynsimError(f"cannot start a Dask LocalCluster of {n} processes: {err}") from err
     with cluster, Client(cluster) as client:
         yield client
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Keep numpy's BLAS on one thread inside (a context manager, and a decorator).
+
+    dynsim's matrix products are small (a few joints by a few hundred samples) and many;
+    OpenBLAS spreads each over every core, which costs more than it gives and stalls
+    whenever another process holds a core: with the second core busy, the Panda's
+    time-optimal timing took 117 ms with two BLAS threads and 34 ms with one (the LP
+    set-up of toppra multiplies 91 × 43 matrices). Parallel work is done by processes
+    instead (:func:`fork_map`, :func:`dask_client`). The previous limit is restored on
+    exit; nesting is cheap (~10 µs).
+    """
+    global _BLAS
+    if _BLAS is None:
+        from threadpoolctl import ThreadpoolController
+        _BLAS = ThreadpoolController()
+    with _BLAS.limit(limits=1, user_api="blas"):
+        yield
 
 
 def idle_cores() -> int:

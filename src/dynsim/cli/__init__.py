@@ -16,6 +16,7 @@ import threading
 from collections.abc import Iterator, Sequence
 
 from dynsim.errors import DynsimError
+from dynsim.parallel import one_blas_thread
 
 #: Subcommand modules, in the order ``dynsim --help`` lists them.
 _COMMANDS: tuple[str, ...] = (
@@ -78,7 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, 1, 2 or 128 + signal)."""
     os.environ.setdefault("MPLBACKEND", "Agg")
     try:
-        with _stop_signals_unwind():
+        with _stop_signals_unwind(), one_blas_thread():
             return _run(argv)
     except _UsageError as err:
         return _fail(str(err))

@@ -9,7 +9,7 @@ from dynsim.catalog import catalog
 from dynsim.evaluation.metrics import Evaluation
 from dynsim.evaluation.placement import Executor, Placement, place_robot
 from dynsim.evaluation.ranking import rank
-from dynsim.parallel import fork_map
+from dynsim.parallel import fork_map, one_blas_thread
 from dynsim.serial.robot import Robot, load_robot
 from dynsim.specs.task import Task, load_task
 
@@ -41,6 +41,7 @@ class Comparison:
         return first if first is not None and first.feasible else None
 
 
+@one_blas_thread()
 def compare(task: Task | str | None = None, robots: Sequence[Robot | str] | None = None,
             criterion: str = "cycle_time",
             motor: bool = True, progress: Callable[[int, int, Evaluation], None] | None = None,

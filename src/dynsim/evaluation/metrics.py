@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,6 +19,7 @@ from dynsim.evaluation.time_optimal import TimeOptimal, time_optimal
 from dynsim.geometry.collisions import PathClearance, check_motion
 from dynsim.motion.cartesian import cartesian_path
 from dynsim.motion.plan import SINGULAR_THRESHOLD, Motion, plans
+from dynsim.parallel import one_blas_thread
 from dynsim.rigid import GRAVITY
 from dynsim.serial.robot import Robot
 from dynsim.specs.task import Task
@@ -197,16 +199,14 @@ def planned_motion(robot: Robot, task: Task, base: np.ndarray | None = None,
     first = next(candidates)
     if not collisions:
         return first, None
-    check = check_motion(robot, first, task)
-    if check.collision_free:
-        return first, check
-    for _, motion in zip(range(MAX_BRANCHES - 1), candidates, strict=False):
-        other = check_motion(robot, motion, task)
-        if other.collision_free:
-            return motion, other
-    return first, check
+    for motion in itertools.chain([first], itertools.islice(candidates, MAX_BRANCHES - 1)):
+        check = check_motion(robot, motion, task, give_up_at_contact=True)
+        if check is not None and check.collision_free:
+            return motion, check
+    return first, check_motion(robot, first, task)
 
 
+@one_blas_thread()
 def evaluate(robot: Robot, task: Task, motor: bool = True, base: np.ndarray | None = None,
              crosscheck: bool = True, gravity: np.ndarray | tuple = GRAVITY,
              optimal: bool = True, collisions: bool = True) -> Evaluation:

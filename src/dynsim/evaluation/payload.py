@@ -8,6 +8,7 @@ import numpy as np
 
 from dynsim.evaluation.cycle_time import LIMIT_TOL, peak_ratios, refine_least, torque_parts
 from dynsim.evaluation.metrics import planned_motion
+from dynsim.parallel import one_blas_thread
 from dynsim.rigid import Payload
 from dynsim.serial.robot import Robot
 from dynsim.specs.task import Task
@@ -40,6 +41,7 @@ class PayloadLimit:
     feasible_empty: bool
 
 
+@one_blas_thread()
 def max_payload(robot: Robot, task: Task, motor: bool = True,
                 base: np.ndarray | None = None) -> PayloadLimit:
     """Largest payload mass for ``task`` (geometry of the task's payload, scaled in mass).

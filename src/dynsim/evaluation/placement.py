@@ -45,6 +45,7 @@ from dynsim.evaluation.metrics import Evaluation, evaluate
 from dynsim.evaluation.ranking import VERDICTS, verdict
 from dynsim.evaluation.screen import Screen, screen
 from dynsim.evaluation.workers import Executor, evaluate_at, portable_task
+from dynsim.parallel import one_blas_thread
 from dynsim.serial.robot import Robot
 from dynsim.spatial import matrix_to_rpy
 from dynsim.specs.task import PlacementRegion, Task
@@ -143,6 +144,7 @@ class Placement:
         }
 
 
+@one_blas_thread()
 def search_placement(robot: Robot, task: Task, region: PlacementRegion | None = None, *,
           motor: bool = True, executor: Executor | None = None, robot_ref: str | None = None,
           max_evaluations: int = MAX_EVALUATIONS) -> Placement:

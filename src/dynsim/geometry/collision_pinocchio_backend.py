@@ -18,21 +18,29 @@ Distances are signed (negative: penetration depth, by EPA).
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import io
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from dynsim.errors import ModelError
+from dynsim._io import atomic_write_bytes
+from dynsim.compile import cache_dir
+from dynsim.errors import DynsimError, ModelError
 from dynsim.geometry.pairs_pinocchio_backend import allowed_body_pairs
 
 PAYLOAD = "payload"
 
 #: Allowed-collision matrices already sampled, by (robot geometry, samples, payload).
 _ALLOWED: dict[tuple, set] = {}
+
+#: Version of the allowed-collision matrices kept on disk (bump it when the rule changes).
+ACM_CACHE_VERSION = 1
 
 
 @dataclass(frozen=True)
@@ -44,11 +52,14 @@ class RobotGeometry:
             relative to their parent joint.
         links: the URDF link each object belongs to.
         description: what was simplified, for reports.
+        source: the URDF and mesh folders it was built from, with the URDF's size and
+            modification time (a key of the allowed-collision matrices kept on disk).
     """
 
     objects: tuple[pin.GeometryObject, ...]
     links: tuple[str, ...]
     description: str
+    source: str = ""
 
 
 @cache
@@ -83,8 +94,34 @@ def robot_geometry(urdf: str, package_dirs: tuple[str, ...]) -> RobotGeometry:
     parts = [f"{hulls} meshes as convex hulls"] if hulls else []
     parts += [f"{capsules} capsules"] if capsules else []
     parts += [f"{merged} links' boxes and hulls as one hull each"] if merged else []
+    stat = Path(urdf).stat()
+    source = f"{Path(urdf).resolve()}|{stat.st_size}|{stat.st_mtime_ns}|{'|'.join(package_dirs)}"
     return RobotGeometry(tuple(objects), tuple(model.frames[o.parentFrame].name for o in objects),
-                         ", ".join(parts) or "primitives")
+                         ", ".join(parts) or "primitives", source)
+
+
+def _stored_pairs(key: str, compute) -> set[tuple[int, int]]:
+    """``compute()``'s allowed-collision matrix, kept on disk under ``<cache>/collision_pairs``.
+
+    Sampling 2,000 configurations takes ~0.08 s a robot, again in every process; the
+    matrix depends only on what ``key`` says (the URDF file, the samples, the payload box
+    and the rule's version). An unreadable entry is computed again; a cache that cannot be
+    written only costs time.
+    """
+    stored = (cache_dir() / "collision_pairs"
+              / f"{hashlib.sha256(key.encode()).hexdigest()[:20]}.npy")
+    try:
+        pairs = np.load(stored, allow_pickle=False)
+        if pairs.dtype.kind == "i" and pairs.ndim == 2 and pairs.shape[1] == 2:
+            return {(int(a), int(b)) for a, b in pairs}
+    except (OSError, ValueError, EOFError):  # none yet, or unreadable
+        pass
+    allowed = compute()
+    buffer = io.BytesIO()
+    np.save(buffer, np.array(sorted(allowed), dtype=np.int64).reshape(-1, 2))
+    with contextlib.suppress(OSError, DynsimError):
+        atomic_write_bytes(stored, buffer.getvalue())
+    return allowed
 
 
 def _fuse_capsules(objects: list) -> tuple[list, int]:
@@ -230,9 +267,10 @@ class CollisionScene:
                                                            np.ravel(flange[1]), flange[0]],
                                                      12).tobytes())
         if key not in _ALLOWED:
-            _ALLOWED[key] = allowed_body_pairs(model, gm, len(geometry.objects),
-                                               self.payload_index, configurations,
-                                               always_fraction)
+            _ALLOWED[key] = _stored_pairs(
+                f"{ACM_CACHE_VERSION}|{geometry.source}|{len(geometry.objects)}|{key[1:]}",
+                lambda: allowed_body_pairs(model, gm, len(geometry.objects), self.payload_index,
+                                           configurations, always_fraction))
         allowed = _ALLOWED[key]
         self.pairs = self._pairs(allowed)
         for p in self.pairs:

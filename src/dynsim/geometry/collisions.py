@@ -153,18 +153,29 @@ _MEMO: list[tuple[tuple, PathClearance]] = []
 _MEMO_SIZE = 16
 
 
-def check_motion(robot: Robot, motion: Motion, task: Task) -> PathClearance:
+def check_motion(robot: Robot, motion: Motion, task: Task, give_up_at_contact: bool = False
+                 ) -> PathClearance | None:
     """Check ``motion`` of ``robot`` for collisions with itself, its payload and ``task``'s cell.
 
     Every sample is checked and every interval between samples certified (module doc).
     The last results are kept, so that :func:`collision_reasons`, :func:`min_clearance_m`
     and the 3-D page on the same objects compute it once.
+
+    Args:
+        robot: the robot.
+        motion: its planned motion.
+        task: the task (its obstacles).
+        give_up_at_contact: return None as soon as a sample is found in contact (for a
+            motion that is dropped if it collides: its contacts are not measured); a motion
+            with no sample in contact is checked in full all the same.
     """
     key = (robot, motion, task)
     for seen, result in _MEMO:
         if all(a is b for a, b in zip(seen, key, strict=True)):
             return result
-    result = _sweep(robot, motion, collision_scene(robot, motion, task))
+    result = _sweep(robot, motion, collision_scene(robot, motion, task), give_up_at_contact)
+    if result is None:
+        return None
     _MEMO.append((key, result))
     del _MEMO[:-_MEMO_SIZE]
     return result
@@ -184,7 +195,8 @@ def min_clearance_m(robot: Robot, motion: Motion, task: Task) -> float | None:
     return check_motion(robot, motion, task).min_clearance_m
 
 
-def _sweep(robot: Robot, motion: Motion, scene: CollisionScene) -> PathClearance:
+def _sweep(robot: Robot, motion: Motion, scene: CollisionScene, give_up_at_contact: bool = False
+           ) -> PathClearance | None:
     n_pairs, samples = len(scene.pairs), len(motion.t)
     if n_pairs == 0:
         return PathClearance(robot.name, motion.task, (), None, None, 0, 0, samples,
@@ -206,6 +218,8 @@ def _sweep(robot: Robot, motion: Motion, scene: CollisionScene) -> PathClearance
         scene.place(q_pin[k])
         for p in now:
             d = scene.distance(p)
+            if d <= 0 and give_up_at_contact:
+                return None
             known[p][k] = d
             if unchecked[p] and d > 0 and 0 < known[p][k - 1] \
                     and known[p][k - 1] + d <= step[k - 1, p]:
