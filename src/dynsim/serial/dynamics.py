@@ -171,29 +171,30 @@ def rnea(
     qd = as_joint_array(chain, np.broadcast_to(qd, q.shape), "qd")
     qdd = as_joint_array(chain, np.broadcast_to(qdd, q.shape), "qdd")
     g = check_gravity(gravity)
-    bodies = _bodies(z_aligned(with_payload(chain, payload)))
+    bodies, bodies_key = _prepared(chain, payload)
     qt, qdt, qddt = (np.ascontiguousarray(np.atleast_2d(x).T) for x in (q, qd, qdd))  # (n, T)
     if qt.shape[1] < RECORD_FROM:
         taus = _recursion(bodies, chain.prismatic, list(qt), list(np.cos(qt)), list(np.sin(qt)),
                           [_samples(x) for x in qdt], [_samples(x) for x in qddt], g)
         tau = np.array([np.broadcast_to(0.0 if x is None else x, qt.shape[1]) for x in taus])
     else:
-        tau = _replayed(bodies, chain.prismatic, qt, qdt, qddt, g)
+        tau = _replayed(bodies, bodies_key, chain.prismatic, qt, qdt, qddt, g)
     tau = tau.T.reshape(q.shape)
     if motor:
         tau = tau + motor_torques(chain, qd, qdd)
     return tau
 
 
-def _replayed(bodies: list[tuple], prismatic: np.ndarray, qt: np.ndarray, qdt: np.ndarray,
-              qddt: np.ndarray, g: np.ndarray) -> np.ndarray:
+def _replayed(bodies: list[tuple], bodies_key: str, prismatic: np.ndarray, qt: np.ndarray,
+              qdt: np.ndarray, qddt: np.ndarray, g: np.ndarray) -> np.ndarray:
     """τ (n, T) by the recursion recorded once (:mod:`dynsim.serial._tape`), run per block."""
     n, count = qt.shape
     blocks = -(-count // CHUNK)
     size = -(-count // blocks)  # equal blocks, each at most CHUNK
     moving = tuple(bool(x.any()) for x in qdt)
     accelerating = tuple(bool(x.any()) for x in qddt)
-    program, present, constant = _program(bodies, tuple(bool(p) for p in prismatic), moving,
+    program, present, constant = _program(bodies, bodies_key,
+                                          tuple(bool(p) for p in prismatic), moving,
                                           accelerating, tuple(g.tolist()), size)
     buffers = program.inputs
     tau = np.zeros(qt.shape)
@@ -221,8 +222,9 @@ def _replayed(bodies: list[tuple], prismatic: np.ndarray, qt: np.ndarray, qdt: n
 _PROGRAMS = threading.local()
 
 
-def _program(bodies: list[tuple], prismatic: tuple, moving: tuple, accelerating: tuple,
-             g: tuple, size: int) -> tuple[Program, list[int], dict[int, float]]:
+def _program(bodies: list[tuple], bodies_key: str, prismatic: tuple, moving: tuple,
+             accelerating: tuple, g: tuple, size: int
+             ) -> tuple[Program, list[int], dict[int, float]]:
     """The recursion recorded and compiled for blocks of ``size``.
 
     Kept per thread for the same chain constants, pattern of moving joints and gravity, so
@@ -231,7 +233,7 @@ def _program(bodies: list[tuple], prismatic: tuple, moving: tuple, accelerating:
     Returns:
         (the program, the joints whose τ it computes, the joints whose τ is a constant).
     """
-    key = (repr(bodies), prismatic, moving, accelerating, g, size)
+    key = (bodies_key, prismatic, moving, accelerating, g, size)
     cache = _PROGRAMS.__dict__.setdefault("programs", OrderedDict())
     if key in cache:
         cache.move_to_end(key)
@@ -251,6 +253,30 @@ def _program(bodies: list[tuple], prismatic: tuple, moving: tuple, accelerating:
     if len(cache) > PROGRAMS_KEPT:
         cache.popitem(last=False)
     return cache[key]
+
+
+#: Chains' constants already prepared, as (chain, payload key, (bodies, their text)), newest
+#: last (the chain kept alive, so that its identity stays a valid key).
+_PREPARED: list[tuple] = []
+_PREPARED_SIZE = 16
+
+
+def _prepared(chain: Chain, payload: Payload | None) -> tuple[list[tuple], str]:
+    """:func:`_bodies` of ``chain`` carrying ``payload``, and their text (the programs' key).
+
+    Prepared once per chain and payload: re-expressing the chain and writing its
+    constants out costs ~0.4 ms, more than the recursion over a few hundred samples.
+    """
+    key = None if payload is None else (float(payload.mass), tuple(np.ravel(payload.com)),
+                                        payload.inertia_matrix.tobytes())
+    for seen, seen_key, value in _PREPARED:
+        if seen is chain and seen_key == key:
+            return value
+    bodies = _bodies(z_aligned(with_payload(chain, payload)))
+    value = (bodies, repr(bodies))
+    _PREPARED.append((chain, key, value))
+    del _PREPARED[:-_PREPARED_SIZE]
+    return value
 
 
 def _bodies(zc) -> list[tuple]:
