@@ -232,16 +232,38 @@ class PathDynamics:
         midpoint of interval i; all with the interval's u. The torques are recomputed by
         ``backend`` from q̇ = q′ṙ, q̈ = q′u + q″x.
         """
-        q, dq, d2q = grid.points()
-        n, count = q.shape[1], len(u)
-        rows = np.r_[np.arange(count), np.arange(1, count + 1), count + 1 + np.arange(count)]
-        xs = points_x(x)[rows][:, None]
-        us = np.tile(u, 3)[:, None]
-        qd = dq[rows] * np.sqrt(xs)
-        tau = self.torques(q[rows], qd, dq[rows] * us + d2q[rows] * xs, backend)
-        shape = (3, count, n)
+        q, qd, qdd = check_states(grid, x, u)
+        tau = self.torques(q, qd, qdd, backend)
+        shape = (3, len(u), q.shape[1])
         return ((np.abs(tau) / self.torque).reshape(shape),
                 (np.abs(qd) / self.speed).reshape(shape))
+
+    def worst_ratio(self, grids: list[PathGrid], solutions: list[Retimed], backend: str) -> float:
+        """The largest |τ|/τ_max or |q̇|/q̇_max at the check samples of every segment.
+
+        The same samples as :meth:`ratios`, all segments in one batch (0 without any).
+        """
+        if not grids:
+            return 0.0
+        states = [check_states(g, s.x, s.u) for g, s in zip(grids, solutions, strict=True)]
+        q, qd, qdd = (np.vstack([st[k] for st in states]) for k in range(3))
+        tau = self.torques(q, qd, qdd, backend)
+        return float(max((np.abs(tau) / self.torque).max(), (np.abs(qd) / self.speed).max()))
+
+
+def check_states(grid: PathGrid, x: np.ndarray, u: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, q̇ = q′ṙ, q̈ = q′u + q″x at a retimed segment's check samples, each (3N, n).
+
+    In the order of :meth:`PathDynamics.ratios`: the leaving sides of gridpoints 0 … N−1,
+    the arriving sides of 1 … N, the midpoints; all with their interval's u.
+    """
+    q, dq, d2q = grid.points()
+    count = len(u)
+    rows = np.r_[np.arange(count), np.arange(1, count + 1), count + 1 + np.arange(count)]
+    xs = points_x(x)[rows][:, None]
+    us = np.tile(u, 3)[:, None]
+    return q[rows], dq[rows] * np.sqrt(xs), dq[rows] * us + d2q[rows] * xs
 
 
 def retime(grid: PathGrid, co: Coefficients, dyn: PathDynamics) -> Retimed | None:

@@ -132,8 +132,7 @@ def time_optimal(robot: Robot, motion: Motion, motor: bool,
     ratios = {"hand": max((_worst(s.torque_ratio, s.speed_ratio) for s in solutions),
                           default=0.0)}
     for backend in BACKENDS[1:]:
-        ratios[backend] = max((_worst(*dyn.ratios(g, s.x, s.u, backend))
-                               for g, s in zip(grids, solutions, strict=True)), default=0.0)
+        ratios[backend] = dyn.worst_ratio(grids, solutions, backend)
     return TimeOptimal(
         cycle_time_s=retimed.duration, moving_time_s=retimed.moving_time, motion=retimed,
         torques=dyn.torques(retimed.q, retimed.qd, retimed.qdd),
@@ -214,19 +213,14 @@ def _sides(grid: PathGrid, output: np.ndarray):
     last = len(grid.r) - 1
     point = np.r_[0, np.repeat(np.arange(1, last), 2), last]
     side = np.r_[1, np.tile([-1, 1], last - 1), -1]
-    src = np.empty(len(point), dtype=int)
-    flag = np.zeros(len(point), dtype=bool)
-    planned = {p: grid.samples[grid.point == p] for p in range(last + 1)}
-    for j, (p, s) in enumerate(zip(point, side, strict=True)):
-        own = planned[p]
-        if len(own) == 0:  # the start of a later segment: the previous sample again
-            src[j] = grid.start
-        elif s < 0 or len(own) == 1 and p == 0:
-            src[j], flag[j] = own[0], output[own[0]]
-        elif len(own) > 1:
-            src[j], flag[j] = own[-1], output[own[-1]]
-        else:
-            src[j] = own[0]
+    first = np.searchsorted(grid.point, point, side="left")  # grid.point is non-decreasing
+    count = np.searchsorted(grid.point, point, side="right") - first
+    own_first = grid.samples[np.minimum(first, len(grid.samples) - 1)]
+    own_last = grid.samples[np.maximum(first + count - 1, 0)]
+    arriving = (side < 0) | (count == 1) & (point == 0)  # a planned sample of its own
+    src = np.where(count == 0, grid.start,  # the start of a later segment: the sample before
+                   np.where(arriving | (count == 1), own_first, own_last))
+    flag = (count > 0) & np.where(arriving, output[own_first], (count > 1) & output[own_last])
     return point, side, src, flag
 
 
