@@ -104,8 +104,8 @@ def _stored_pairs(key: str, compute) -> set[tuple[int, int]]:
     """``compute()``'s allowed-collision matrix, kept on disk under ``<cache>/collision_pairs``.
 
     Sampling 2,000 configurations takes ~0.08 s a robot, again in every process; the
-    matrix depends only on what ``key`` says (the URDF file, the samples, the payload box
-    and the rule's version). An unreadable entry is computed again; a cache that cannot be
+    matrix depends only on what ``key`` says (the URDF file, the samples, the payload box,
+    the Pinocchio and coal versions and the rule's version). An unreadable entry is computed again; a cache that cannot be
     written only costs time.
     """
     stored = (cache_dir() / "collision_pairs"
@@ -268,7 +268,8 @@ class CollisionScene:
                                                      12).tobytes())
         if key not in _ALLOWED:
             _ALLOWED[key] = _stored_pairs(
-                f"{ACM_CACHE_VERSION}|{geometry.source}|{len(geometry.objects)}|{key[1:]}",
+                f"{ACM_CACHE_VERSION}|{pin.__version__}|{coal.__version__}|{geometry.source}|"
+                f"{len(geometry.objects)}|{key[1:]}",
                 lambda: allowed_body_pairs(model, gm, len(geometry.objects), self.payload_index,
                                            configurations, always_fraction))
         allowed = _ALLOWED[key]
