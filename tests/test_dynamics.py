@@ -38,3 +38,27 @@ def test_joints_at_rest_and_patterns_of_motion(robot_by_name):
         hand = robot.inverse_dynamics(q, qd, qdd)
         ref = robot.inverse_dynamics(q, qd, qdd, backend="pinocchio")
         assert np.abs(hand - ref).max() < 1e-9 * np.abs(ref).max()
+
+
+def test_a_chain_cannot_change_in_place_and_each_payload_gets_its_own_torques(robot_by_name):
+    """The recursion's constants are prepared once per chain and payload: alternating payloads
+    give each its own torques (the static torque grows with the payload's weight), and a
+    chain's arrays cannot be changed under the prepared constants."""
+    from dataclasses import replace
+
+    chain = robot_by_name("ur5").chain
+    q = robot_by_name("ur5").random_configurations(300, seed=2)
+    zero = np.zeros_like(q)
+    light, heavy = Payload(1.0, (0.0, 0.0, 0.1)), Payload(3.0, (0.0, 0.0, 0.1))
+    bare = dynamics.rnea(chain, q, zero, zero)
+    per_kg = dynamics.rnea(chain, q, zero, zero, payload=light) - bare
+    for _ in range(2):
+        for payload in (heavy, light, None):
+            tau = dynamics.rnea(chain, q, zero, zero, payload=payload)
+            mass = 0.0 if payload is None else payload.mass
+            np.testing.assert_allclose(tau - bare, mass * per_kg, atol=1e-9)  # linear in mass
+    with pytest.raises(ValueError, match="read-only"):
+        chain.masses[1] = 10.0
+    twice = replace(chain, masses=2.0 * chain.masses, coms=chain.coms, inertias=2 * chain.inertias)
+    np.testing.assert_allclose(dynamics.rnea(twice, q, zero, zero), 2.0 * bare, rtol=1e-12,
+                               atol=1e-12)  # a new chain, not the old one's constants

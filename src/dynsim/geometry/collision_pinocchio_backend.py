@@ -105,8 +105,8 @@ def _stored_pairs(key: str, compute) -> set[tuple[int, int]]:
 
     Sampling 2,000 configurations takes ~0.08 s a robot, again in every process; the
     matrix depends only on what ``key`` says (the URDF file, the samples, the payload box,
-    the Pinocchio and coal versions and the rule's version). An unreadable entry is computed again; a cache that cannot be
-    written only costs time.
+    the Pinocchio and coal versions and the rule's version). An unreadable entry is computed
+    again; a cache that cannot be written only costs time.
     """
     stored = (cache_dir() / "collision_pairs"
               / f"{hashlib.sha256(key.encode()).hexdigest()[:20]}.npy")

@@ -18,7 +18,7 @@ The flange is ``T_n · flange``. DH tables and URDF files are two ways to fill i
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -66,6 +66,17 @@ class Chain:
     armature: np.ndarray
     viscous: np.ndarray
     coulomb: np.ndarray
+
+    def __post_init__(self) -> None:
+        # Read-only arrays: results computed from a chain are kept by its identity (the
+        # hand Newton–Euler's prepared constants), so a chain must not change in place;
+        # derive a new one with dataclasses.replace instead.
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, np.ndarray):
+                value = np.array(value)  # a copy: the caller's own arrays stay writable
+                value.setflags(write=False)
+                object.__setattr__(self, f.name, value)
 
     @property
     def dof(self) -> int:
