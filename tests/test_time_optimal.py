@@ -263,3 +263,39 @@ def test_bad_input_is_refused_in_one_line(solved):
     assert "\n" not in str(err.value)
     with pytest.raises(ShapeError, match="path derivatives"):
         time_optimal(robot, replace(ev.motion, dq_dr=None), motor=True)
+
+
+@pytest.mark.parametrize("name", ["xarm7", "kinova_gen2"])
+def test_a_quintic_start_is_timed_optimally_and_holds_every_limit(robot_by_name, name):
+    """A quintic profile starts as r ∝ t³: the first interval of each segment is ~3e-4 of
+    the mean, where TOPP-RA alone finds no traversal. It is solved as part of the next one
+    (constant r̈ across both, so x stays linear in r there): the timing is time-optimal,
+    holds every limit at every sample (full inverse dynamics, both backends) and lies
+    between the speed limits alone and the fastest uniform scaling."""
+    from dynsim.evaluation import _topp
+
+    robot, task = robot_by_name(name), dynsim.load_task("bench_top")
+    ev = evaluate(robot, task, base=task.base_for(name), crosscheck=False, collisions=False)
+    assert ev.cycle_time_method == "time-optimal"
+    best = ev.time_optimal
+    for grid in _topp.path_grids(ev.motion):
+        kept = _topp.stages(grid.r)
+        assert np.all(np.isin([1, len(grid.r) - 2], kept, invert=True))  # the cubic ends merged
+        assert len(kept) >= len(grid.r) - 4
+    for backend in ("hand", "pinocchio"):
+        torque, speed = _ratios(robot, best.motion, backend)
+        assert max(torque.max(), speed.max()) <= 1 + 1e-6
+    fast = best.motion
+    moving = fast.segment >= 0
+    np.testing.assert_allclose(fast.qd[moving], fast.dq_dr[moving] * fast.rd[moving, None],
+                               rtol=0, atol=1e-12)
+    assert _speed_bound(ev.motion, robot) * (1 - 1e-4) <= best.moving_time_s
+    assert best.cycle_time_s <= ev.scaled_cycle_time_s * (1 + 1e-9)
+
+
+def test_a_grid_without_short_intervals_is_solved_on_every_gridpoint(solved):
+    from dynsim.evaluation import _topp
+
+    _, ev, _ = solved("ur5")
+    for grid in _topp.path_grids(ev.motion):  # the default task's trapezoids
+        assert np.array_equal(_topp.stages(grid.r), np.arange(len(grid.r)))

@@ -365,6 +365,10 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
            ) -> tuple[np.ndarray, np.ndarray] | None:
     """One TOPP-RA solve from rest to rest; (x at the gridpoints, u per interval) or None.
 
+    Intervals shorter than :data:`MIN_SPAN` of the mean are solved as part of the next one
+    (:func:`stages`); x is linear in r where u is constant, so their gridpoints get x
+    exactly, and every check sample is still held.
+
     Args:
         grid: the segment.
         co: its torque coefficients.
@@ -377,11 +381,12 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
     import toppra  # only when asked: it imports matplotlib.pyplot
     from toppra.constraint import DiscretizationType, LinearConstraint
 
-    count, n = len(grid.r) - 1, co.a.shape[1]
+    n = co.a.shape[1]
     with np.errstate(divide="ignore"):
         x_max = np.minimum(np.min((speed / np.abs(dq)) ** 2, axis=1), X_CAP)
-    params = _stage_rows(grid, co, friction, torque, x_max)
-    xbound = np.column_stack([np.zeros(count + 1), x_max[:count + 1]])
+    kept = stages(grid.r)
+    params = _stage_rows(grid, co, friction, torque, x_max, kept)
+    xbound = np.column_stack([np.zeros(len(kept)), x_max[kept]])
     cols = params[0].shape[1]
 
     class CheckSamples(LinearConstraint):
@@ -401,28 +406,55 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
         path_interval = np.array([0.0, 1.0])
         dof = n
 
-    algo = toppra.algorithm.TOPPRA([CheckSamples()], Interval(), gridpoints=grid.r,
+    algo = toppra.algorithm.TOPPRA([CheckSamples()], Interval(), gridpoints=grid.r[kept],
                                    solver_wrapper="seidel")
     _, sd, _ = algo.compute_parameterization(0.0, 0.0)
     if sd is None or not np.all(np.isfinite(sd)):
         return None
-    x = np.maximum(sd, 0.0) ** 2
-    x[0] = x[-1] = 0.0
-    return x, np.diff(x) / (2.0 * np.diff(grid.r))
+    xs = np.maximum(sd, 0.0) ** 2
+    xs[0] = xs[-1] = 0.0
+    us = np.diff(xs) / (2.0 * np.diff(grid.r[kept]))
+    stage = np.searchsorted(kept, np.arange(len(grid.r) - 1), side="right") - 1  # per interval
+    u = us[stage]
+    x = np.r_[xs[stage] + 2.0 * u * (grid.r[:-1] - grid.r[kept][stage]), 0.0]
+    return x, u
+
+
+#: Intervals shorter than this fraction of a segment's mean interval are solved as part of
+#: the next one [-]. A quintic profile starts as r ∝ t³: its first interval is ~3e-4 of the
+#: mean on the bundled tasks, where TOPP-RA's controllable set at the first gridpoint comes
+#: out empty; a trapezoidal profile's first is ~1e-2.
+MIN_SPAN = 1e-3
+
+
+def stages(r: np.ndarray) -> np.ndarray:
+    """The gridpoints TOPP-RA solves on: all but those that end an interval shorter than
+    :data:`MIN_SPAN` of the mean (the first and the last always), increasing, (S+1,)."""
+    least = MIN_SPAN * (r[-1] - r[0]) / (len(r) - 1)
+    kept = [0]
+    for k in range(1, len(r) - 1):
+        if r[k] - r[kept[-1]] >= least and r[-1] - r[k] >= least:
+            kept.append(k)
+    return np.array(kept + [len(r) - 1])
 
 
 def _stage_rows(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndarray],
-                torque: np.ndarray, x_max: np.ndarray
+                torque: np.ndarray, x_max: np.ndarray, kept: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The stage rows a, b, c, (N+1, 6n+1): the check samples of stage i in (u, x_i).
+    """The stage rows a, b, c, (S+1, columns): the check samples of each stage in (u, x_s).
 
-    Each row is ``a u + b x_i + c <= 1``: torque rows divided by their limit, once for
-    +τ_max and once (negated) for −τ_max, at the leaving side of gridpoint i (x_i), the
-    arriving side of i+1 (x_i + 2Δu) and the midpoint (x_i + Δu); then the midpoint's
-    speed, x_i + Δu <= x_max. At the two ends the arm is at rest, where the friction is
-    off, and just after or before it, where it is on: the rows there hold both (the larger
-    c against +τ_max, the smaller against −τ_max). Stage N has only its gridpoint's rows
-    (the others are 0 <= 1).
+    Each row is ``a u + b x_s + c <= 1``. A check sample at distance d in r from the
+    stage's first gridpoint has x = x_s + 2 d u (u is constant on the stage), so its
+    torque τ = A u + B x + C gives the row (A + 2 d B) u + B x_s + C, divided by the limit,
+    once for +τ_max and once (negated) for −τ_max, and its speed x_s + 2 d u <= x_max.
+    A stage of one interval has three check samples: the leaving side of its gridpoint
+    (d = 0), the arriving side of the next (d = h) and the midpoint (d = h/2; its speed
+    row too, the gridpoints' speeds being toppra's bounds on x). A stage that also spans
+    shorter intervals (:func:`stages`) has the gridpoints and midpoints inside it as well,
+    their speeds included; other stages' extra rows are 0 <= 1. At the two ends the arm
+    is at rest, where the friction is off, and just after or before it, where it is on:
+    the rows there hold both (the larger c against +τ_max, the smaller against −τ_max).
+    The last stage has only its gridpoint's rows.
     """
     count, n = len(grid.r) - 1, co.a.shape[1]
     slope, offset = friction
@@ -432,18 +464,36 @@ def _stage_rows(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np
         ends = [0, count]
         c_up[ends] = np.maximum(c[ends], co.rest / torque[ends])
         c_low[ends] = np.minimum(c[ends], co.rest / torque[ends])
-    g, m = slice(0, count + 1), slice(count + 1, 2 * count + 1)
-    h = np.diff(grid.r)[:, None]
-    shape = (count + 1, 6 * n + 1)
-    rows = [np.zeros(shape), np.zeros(shape), np.zeros(shape)]
-    blocks = [(slice(0, count + 1), (a[g], b[g], c_up[g], c_low[g])),  # leaving side of i
-              (slice(0, count), (a[g][1:] + 2 * h * b[g][1:], b[g][1:], c_up[g][1:],
-                                 c_low[g][1:])),  # arriving side of i + 1
-              (slice(0, count), (a[m] + h * b[m], b[m], c_up[m], c_low[m]))]  # midpoint
-    for k, (stages, (ka, kb, up, low)) in enumerate(blocks):
-        above, below = slice(2 * k * n, (2 * k + 1) * n), slice((2 * k + 1) * n, (2 * k + 2) * n)
-        for out, upper, lower in zip(rows, (ka, kb, up), (-ka, -kb, -low), strict=True):
-            out[stages, above], out[stages, below] = upper, lower
-    rows[0][:count, 6 * n] = h[:, 0] / x_max[m]
-    rows[1][:count, 6 * n] = 1.0 / x_max[m]
+    r, last = grid.r, len(kept) - 1
+    stage = np.searchsorted(kept, np.arange(count), side="right") - 1  # of each interval
+    within = np.arange(count) - kept[stage]  # its place in its stage
+    spans = np.diff(kept)[stage]  # intervals in its stage
+    inner = within > 0  # intervals that start at a gridpoint inside their stage
+    r0 = r[kept][stage]
+    # (stage, slot, point, d) of every torque check sample, then of every speed one
+    torque_at = [(np.arange(last + 1), 0, kept, 0.0),  # leaving sides (the last: its own)
+                 (np.arange(last), 1, kept[1:], np.diff(r[kept])),  # arriving sides
+                 (stage, 2 + within, count + 1 + np.arange(count),
+                  r[:-1] - r0 + 0.5 * np.diff(r)),  # midpoints
+                 (stage[inner], 1 + spans[inner] + within[inner], np.flatnonzero(inner),
+                  r[:-1][inner] - r0[inner])]  # gridpoints inside a stage
+    speed_at = [(stage, within, count + 1 + np.arange(count), r[:-1] - r0 + 0.5 * np.diff(r)),
+                (stage[inner], spans[inner] + within[inner] - 1, np.flatnonzero(inner),
+                 r[:-1][inner] - r0[inner])]
+    width_t = 2 + int(2 * spans.max() - 1) if count else 1
+    width_v = int(2 * spans.max() - 1) if count else 0
+    rows = [np.zeros((last + 1, 2 * n * width_t + width_v)) for _ in range(3)]
+    joint = np.arange(n)
+    for st, slot, point, d in torque_at:
+        st, slot, point = (np.broadcast_to(x, np.shape(point)) for x in (st, slot, point))
+        d = np.broadcast_to(d, point.shape)[:, None]
+        above = (2 * slot * n)[:, None] + joint
+        ka, kb = a[point] + 2.0 * d * b[point], b[point]
+        for out, upper, lower in zip(rows, (ka, kb, c_up[point]), (-ka, -kb, -c_low[point]),
+                                     strict=True):
+            out[st[:, None], above], out[st[:, None], above + n] = upper, lower
+    for st, slot, point, d in speed_at:
+        column = 2 * n * width_t + slot
+        rows[0][st, column] = 2.0 * d / x_max[point]
+        rows[1][st, column] = 1.0 / x_max[point]
     return rows[0], rows[1], rows[2]
