@@ -428,8 +428,11 @@ MIN_SPAN = 1e-3
 
 
 def stages(r: np.ndarray) -> np.ndarray:
-    """The gridpoints TOPP-RA solves on: all but those that end an interval shorter than
-    :data:`MIN_SPAN` of the mean (the first and the last always), increasing, (S+1,)."""
+    """The gridpoints TOPP-RA solves on, increasing, (S+1,).
+
+    All but those that end an interval shorter than :data:`MIN_SPAN` of the mean, or begin
+    one at the end of the segment; the first and the last always.
+    """
     least = MIN_SPAN * (r[-1] - r[0]) / (len(r) - 1)
     kept = [0]
     for k in range(1, len(r) - 1):
