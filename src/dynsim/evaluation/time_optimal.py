@@ -9,10 +9,10 @@ are x <= (q̇_max/|q′|)². TOPP-RA (``toppra``, seidel solver) finds the faste
 motion's own samples of the segment, with r̈ constant between gridpoints, so each interval
 takes 2Δr / (ṙ_i + ṙ_i+1) (an interval under 1e-3 of the mean, as a quintic profile's first
 and last are, shares the r̈ of its neighbour: see :func:`dynsim.evaluation._topp.stages`);
-every limit is held at both sides of every gridpoint and at every interval's midpoint (see :mod:`dynsim.evaluation._topp` for the discretisation,
-the exact treatment of viscous friction by a Newton fixed point, and the tightening that
-catches anything the coefficients miss). The segments are joined again with the task's
-dwells as they were.
+every limit is held at both sides of every gridpoint and at every interval's midpoint
+(see :mod:`dynsim.evaluation._topp` for the discretisation, the exact treatment of
+viscous friction by a Newton fixed point, and the tightening that catches anything the
+coefficients miss). The segments are joined again with the task's dwells as they were.
 
 The result checks itself: both dynamics backends recompute the torques at every check
 sample (both sides of every gridpoint, every midpoint) from q̇ = q′ṙ, q̈ = q′r̈ + q″ṙ²;
