@@ -155,3 +155,40 @@ def test_the_animation_moves_the_payload_with_the_flange(monkeypatch, robot_by_n
     assert len(frames) > 100
     assert np.abs(np.array(tracks[".position"]) - flange[:, :3, 3]).max() < 1e-9
     assert np.abs(rot - flange[:, :3, :3]).max() < 1e-9
+
+
+def test_the_page_commands_are_the_bytes_meshcat_packs(monkeypatch, robot_by_name):
+    """The page's drawing commands are packed by msgpack's C extension: byte for byte what
+    meshcat's own packer (umsgpack) gives, meshes (typed arrays) and the animation too."""
+    import umsgpack
+
+    from dynsim.geometry import animation
+
+    commands = []
+
+    class Keeping(animation._Recorder):
+        def send(self, command):
+            commands.append(command.lower())
+            super().send(command)
+
+    robot, task = robot_by_name("ur5"), dynsim.load_task("default")
+    sent = {}
+    monkeypatch.setattr(animation, "_Recorder", Keeping)
+    monkeypatch.setattr(animation, "viewer_page",
+                        lambda title, text, facts, packed: sent.setdefault("c", packed))
+    animation.animation_html(robot, dynsim.plan(robot, task), task)
+    assert sent["c"] == [umsgpack.packb(c) for c in commands]
+    kinds = {c["type"] for c in commands}
+    assert {"set_object", "set_transform", "set_animation"} <= kinds
+    assert any(isinstance(v, umsgpack.Ext) for c in commands for v in _leaves(c))  # meshes
+
+
+def _leaves(value):
+    if isinstance(value, dict):
+        for v in value.values():
+            yield from _leaves(v)
+    elif isinstance(value, list):
+        for v in value:
+            yield from _leaves(v)
+    else:
+        yield value
