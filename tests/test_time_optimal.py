@@ -265,11 +265,12 @@ def test_bad_input_is_refused_in_one_line(solved):
         time_optimal(robot, replace(ev.motion, dq_dr=None), motor=True)
 
 
-@pytest.mark.parametrize("name", ["xarm7", "kinova_gen2"])
+@pytest.mark.parametrize("name", ["xarm7", "kinova_gen2", "ur10"])
 def test_a_quintic_start_is_timed_optimally_and_holds_every_limit(robot_by_name, name):
     """A quintic profile starts as r ∝ t³: the first interval of each segment is ~3e-4 of
     the mean, where TOPP-RA alone finds no traversal. It is solved as part of the next one
-    (constant r̈ across both, so x stays linear in r there): the timing is time-optimal,
+    (constant r̈ across both, so x stays linear in r there; for the UR10 the next few
+    too, where TOPP-RA still fails): the timing is time-optimal,
     holds every limit at every sample (full inverse dynamics, both backends) and lies
     between the speed limits alone and the fastest uniform scaling."""
     from dynsim.evaluation import _topp

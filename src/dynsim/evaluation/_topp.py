@@ -293,12 +293,16 @@ def retime(grid: PathGrid, co: Coefficients, dyn: PathDynamics) -> Retimed | Non
     speed = np.tile(dyn.speed * (1.0 - SOLVER_SLACK), (2 * count + 1, 1))
     rd = np.zeros(2 * count + 1)
     dq = grid.points()[1]
-    solves = friction_iterations = tightenings = 0
+    solves = friction_iterations = tightenings = level = 0
     while solves < MAX_SOLVES:
         friction = linearised(co.v, rd)
-        solved = _solve(grid, co, friction, torque, speed, dq)
         solves += 1
-        if solved is None or np.any(solved[0][1:-1] <= 0.0):
+        while level < len(MIN_SPANS):  # coarser near rest only where it fails
+            solved = _solve(grid, co, friction, torque, speed, dq, MIN_SPANS[level])
+            if solved is not None and not np.any(solved[0][1:-1] <= 0.0):
+                break
+            level += 1
+        else:
             raise ConvergenceError(
                 f"{dyn.robot.name}: segment {grid.segment}: TOPP-RA found no traversal "
                 f"(solve {solves}) although the static torques are within the limits",
@@ -361,11 +365,11 @@ def _excess(ratio: np.ndarray) -> np.ndarray | None:
 
 
 def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndarray],
-           torque: np.ndarray, speed: np.ndarray, dq: np.ndarray
+           torque: np.ndarray, speed: np.ndarray, dq: np.ndarray, min_span: float
            ) -> tuple[np.ndarray, np.ndarray] | None:
     """One TOPP-RA solve from rest to rest; (x at the gridpoints, u per interval) or None.
 
-    Intervals shorter than :data:`MIN_SPAN` of the mean are solved as part of the next one
+    Intervals shorter than ``min_span`` of the mean are solved as part of the next one
     (:func:`stages`); x is linear in r where u is constant, so their gridpoints get x
     exactly, and every check sample is still held.
 
@@ -377,6 +381,7 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
         torque: the torque limits held at each point, (2N+1, n) [N·m | N].
         speed: the speed limits held at each point, (2N+1, n) [rad/s | m/s].
         dq: q′ at each point, (2N+1, n).
+        min_span: see :func:`stages`.
     """
     import toppra  # only when asked: it imports matplotlib.pyplot
     from toppra.constraint import DiscretizationType, LinearConstraint
@@ -384,7 +389,7 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
     n = co.a.shape[1]
     with np.errstate(divide="ignore"):
         x_max = np.minimum(np.min((speed / np.abs(dq)) ** 2, axis=1), X_CAP)
-    kept = stages(grid.r)
+    kept = stages(grid.r, min_span)
     params = _stage_rows(grid, co, friction, torque, x_max, kept)
     xbound = np.column_stack([np.zeros(len(kept)), x_max[kept]])
     cols = params[0].shape[1]
@@ -421,19 +426,21 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
 
 
 #: Intervals shorter than this fraction of a segment's mean interval are solved as part of
-#: the next one [-]. A quintic profile starts as r ∝ t³: its first interval is ~3e-4 of the
-#: mean on the bundled tasks, where TOPP-RA's controllable set at the first gridpoint comes
-#: out empty; a trapezoidal profile's first is ~1e-2.
-MIN_SPAN = 1e-3
+#: the next one [-]; the later values only where TOPP-RA finds no traversal with the
+#: earlier. A quintic profile starts as r ∝ t³: its first interval is ~3e-4 of the mean on
+#: the bundled tasks, where TOPP-RA's controllable set at the first gridpoint comes out
+#: empty (the LP is degenerate at rest, x = 0, on a span that short); the next few can fail
+#: the same way (UR10 on bench_top: merged to 3e-2); a trapezoidal profile's first is ~1e-2.
+MIN_SPANS = (1e-3, 1e-2, 3e-2, 1e-1)
 
 
-def stages(r: np.ndarray) -> np.ndarray:
+def stages(r: np.ndarray, min_span: float = MIN_SPANS[0]) -> np.ndarray:
     """The gridpoints TOPP-RA solves on, increasing, (S+1,).
 
-    All but those that end an interval shorter than :data:`MIN_SPAN` of the mean, or begin
+    All but those that end an interval shorter than ``min_span`` of the mean, or begin
     one at the end of the segment; the first and the last always.
     """
-    least = MIN_SPAN * (r[-1] - r[0]) / (len(r) - 1)
+    least = min_span * (r[-1] - r[0]) / (len(r) - 1)
     kept = [0]
     for k in range(1, len(r) - 1):
         if r[k] - r[kept[-1]] >= least and r[-1] - r[k] >= least:
