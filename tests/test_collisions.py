@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import io
+import os
+import re
 import textwrap
 from dataclasses import replace
+from pathlib import Path
 
 import coal
 import numpy as np
@@ -211,20 +215,49 @@ def test_the_collision_matrix_kept_on_disk_is_the_one_sampled(robot_by_name, tmp
     monkeypatch.setenv("DYNSIM_CACHE", str(tmp_path))
     monkeypatch.setattr(backend, "_ALLOWED", {})
     sampled = [p.names for p in collision_scene(robot, motion, task).pairs]  # sampled, stored
-    (stored,) = (tmp_path / "collision_pairs").glob("*.npy")
+    (stored,) = (tmp_path / "collision_pairs").glob("*.npz")
+    good = stored.read_bytes()
     monkeypatch.setattr(backend, "_ALLOWED", {})
     with monkeypatch.context() as m:  # from the disk alone: nothing is sampled
         m.setattr(backend, "allowed_body_pairs", lambda *a: pytest.fail("sampled again"))
         assert [p.names for p in collision_scene(robot, motion, task).pairs] == sampled
-    for junk in (b"", b"not an array", np.zeros(3).tobytes()):
-        stored.write_bytes(junk)  # an unreadable entry is sampled again, and written again
+    with np.load(stored) as data:
+        edited = io.BytesIO()  # well formed, one pair more, the seal kept: not trusted
+        np.savez(edited, pairs=np.vstack([data["pairs"], [[1, 2]]]), seal=data["seal"])
+    for junk in (b"", b"not an archive", good[: len(good) // 2], edited.getvalue()):
+        stored.write_bytes(junk)  # such an entry is sampled again, and written again
         monkeypatch.setattr(backend, "_ALLOWED", {})
         assert [p.names for p in collision_scene(robot, motion, task).pairs] == sampled
+        assert stored.read_bytes() == good
     monkeypatch.setattr(backend, "_ALLOWED", {})
     larger = replace(motion, payload=replace(motion.payload,
                                              inertia=4.0 * motion.payload.inertia_matrix))
     collision_scene(robot, larger, task)  # a payload box twice the size: another matrix
-    assert len(list((tmp_path / "collision_pairs").glob("*.npy"))) == 2
+    assert len(list((tmp_path / "collision_pairs").glob("*.npz"))) == 2
+
+
+def test_a_changed_mesh_file_is_another_collision_geometry(robot_by_name, tmp_path):
+    """The matrices on disk are keyed by the geometry's source: the URDF and every mesh
+    file it uses, with their sizes and modification times."""
+    from dynsim.geometry import collision_pinocchio_backend as backend
+    from dynsim.geometry.files import package_roots
+
+    urdf = robot_by_name("ur5").urdf_path
+    roots = tuple(map(str, package_roots(str(urdf))))
+    text = urdf.read_text()
+    meshes = sorted(set(re.findall(r'filename="(package://[^"]+/collision/[^"]+)"', text)))
+    copy = tmp_path / "ur5.urdf"
+    for uri in meshes:
+        source = resolve_mesh(uri, urdf)
+        (tmp_path / Path(source).name).write_bytes(Path(source).read_bytes())
+        text = text.replace(uri, str(tmp_path / Path(source).name))
+    copy.write_text(text)
+    first = backend.robot_geometry(str(copy), roots).source
+    assert all(str(tmp_path / Path(uri).name) in first for uri in meshes)
+    mesh = tmp_path / Path(meshes[2]).name
+    os.utime(mesh, ns=(mesh.stat().st_atime_ns, mesh.stat().st_mtime_ns + 10**9))
+    backend.robot_geometry.cache_clear()
+    assert backend.robot_geometry(str(copy), roots).source != first
 
 
 def test_a_box_on_a_straight_segment_makes_the_ur5_infeasible(robot_by_name):

@@ -38,3 +38,20 @@ def test_an_evaluation_computes_on_one_blas_thread(robot_by_name, monkeypatch):
         task = dynsim.load_task("default")
         dynsim.evaluate(robot_by_name("ur5"), task, base=task.base_for("ur5"), optimal=False)
         assert seen == [{1}] and max(_blas_threads()) == 2
+
+
+def _openmp_threads() -> list[int]:
+    return [p["num_threads"] for p in threadpoolctl.threadpool_info() if p["user_api"] == "openmp"]
+
+
+def test_a_pinocchio_batch_leaves_openmp_as_it_was(robot_by_name):
+    """rneaInParallel sets OpenMP's thread count for the whole process; dynsim puts it back."""
+    robot = robot_by_name("ur5")
+    q = robot.random_configurations(20, seed=1)
+    with threadpoolctl.threadpool_limits(2, user_api="openmp"):
+        assert set(_openmp_threads()) == {2}
+        robot.inverse_dynamics(q, 0 * q, 0 * q, backend="pinocchio")
+        assert set(_openmp_threads()) == {2}
+        task = dynsim.load_task("default")
+        dynsim.evaluate(robot, task, base=task.base_for("ur5"))
+        assert set(_openmp_threads()) == {2}

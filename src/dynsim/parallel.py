@@ -26,8 +26,8 @@ from typing import Any
 
 from dynsim.errors import DynsimError
 
-#: The threadpoolctl controller of this process's BLAS, made on first use.
-_BLAS: Any = None
+#: The threadpoolctl controller of this process's thread pools (:func:`_thread_pools`).
+_POOLS: Any = None
 
 #: Seconds to wait for a scheduler to answer.
 CONNECT_TIMEOUT_S = 30.0
@@ -90,12 +90,38 @@ def one_blas_thread() -> Iterator[None]:
     instead (:func:`fork_map`, :func:`dask_client`). The previous limit is restored on
     exit; nesting is cheap (~10 µs).
     """
-    global _BLAS
-    if _BLAS is None:
-        from threadpoolctl import ThreadpoolController
-        _BLAS = ThreadpoolController()
-    with _BLAS.limit(limits=1, user_api="blas"):
+    with _thread_pools().limit(limits=1, user_api="blas"):
         yield
+
+
+@contextlib.contextmanager
+def openmp_threads_kept() -> Iterator[None]:
+    """OpenMP's thread count as it was, again on exit.
+
+    Pinocchio's ``rneaInParallel`` sets OpenMP's thread count for the whole process (to
+    the threads it is given): without this, one batched call would leave the user's
+    other OpenMP code on one thread.
+    """
+    pools = _thread_pools("openmp").select(user_api="openmp").lib_controllers
+    counts = [pool.get_num_threads() for pool in pools]
+    try:
+        yield
+    finally:
+        for pool, count in zip(pools, counts, strict=True):
+            pool.set_num_threads(count)
+
+
+def _thread_pools(api: str = "blas") -> Any:
+    """The threadpoolctl controller of this process's thread pools, made on first use.
+
+    Made again if it holds no pool of ``api`` (the library may have been loaded since:
+    Pinocchio loads OpenMP).
+    """
+    global _POOLS
+    if _POOLS is None or not _POOLS.select(user_api=api).lib_controllers:
+        from threadpoolctl import ThreadpoolController
+        _POOLS = ThreadpoolController()
+    return _POOLS
 
 
 def idle_cores() -> int:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import io
+import zipfile
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -40,7 +41,7 @@ PAYLOAD = "payload"
 _ALLOWED: dict[tuple, set] = {}
 
 #: Version of the allowed-collision matrices kept on disk (bump it when the rule changes).
-ACM_CACHE_VERSION = 1
+ACM_CACHE_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -52,8 +53,9 @@ class RobotGeometry:
             relative to their parent joint.
         links: the URDF link each object belongs to.
         description: what was simplified, for reports.
-        source: the URDF and mesh folders it was built from, with the URDF's size and
-            modification time (a key of the allowed-collision matrices kept on disk).
+        source: the URDF and mesh files it was built from, each with its size and
+            modification time, and the mesh folders (a key of the allowed-collision
+            matrices kept on disk).
     """
 
     objects: tuple[pin.GeometryObject, ...]
@@ -79,6 +81,10 @@ def robot_geometry(urdf: str, package_dirs: tuple[str, ...]) -> RobotGeometry:
     except (RuntimeError, ValueError) as err:
         raise ModelError(f"{urdf}: Pinocchio cannot load the collision geometry ({err})"
                          ) from err
+    files = [urdf] + sorted({obj.meshPath for obj in gm.geometryObjects
+                             if obj.meshPath and Path(obj.meshPath).is_file()})
+    source = "|".join(f"{Path(f).resolve()}:{Path(f).stat().st_size}:{Path(f).stat().st_mtime_ns}"
+                      for f in files) + "|" + "|".join(package_dirs)
     objects, hulls = [], 0
     for obj in gm.geometryObjects:
         geo = obj.geometry
@@ -94,8 +100,6 @@ def robot_geometry(urdf: str, package_dirs: tuple[str, ...]) -> RobotGeometry:
     parts = [f"{hulls} meshes as convex hulls"] if hulls else []
     parts += [f"{capsules} capsules"] if capsules else []
     parts += [f"{merged} links' boxes and hulls as one hull each"] if merged else []
-    stat = Path(urdf).stat()
-    source = f"{Path(urdf).resolve()}|{stat.st_size}|{stat.st_mtime_ns}|{'|'.join(package_dirs)}"
     return RobotGeometry(tuple(objects), tuple(model.frames[o.parentFrame].name for o in objects),
                          ", ".join(parts) or "primitives", source)
 
@@ -104,24 +108,33 @@ def _stored_pairs(key: str, compute) -> set[tuple[int, int]]:
     """``compute()``'s allowed-collision matrix, kept on disk under ``<cache>/collision_pairs``.
 
     Sampling 2,000 configurations takes ~0.08 s a robot, again in every process; the
-    matrix depends only on what ``key`` says (the URDF file, the samples, the payload box,
-    the Pinocchio and coal versions and the rule's version). An unreadable entry is computed
-    again; a cache that cannot be written only costs time.
+    matrix depends only on what ``key`` says (the URDF and mesh files, the samples, the
+    payload box, the Pinocchio and coal versions and the rule's version). An entry holds
+    its key and a SHA-256 of key and pairs: one that does not match (unreadable, edited,
+    another key's) is computed again; a cache that cannot be written only costs time.
     """
     stored = (cache_dir() / "collision_pairs"
-              / f"{hashlib.sha256(key.encode()).hexdigest()[:20]}.npy")
+              / f"{hashlib.sha256(key.encode()).hexdigest()[:20]}.npz")
     try:
-        pairs = np.load(stored, allow_pickle=False)
-        if pairs.dtype.kind == "i" and pairs.ndim == 2 and pairs.shape[1] == 2:
+        with np.load(stored, allow_pickle=False) as data:
+            pairs, seal = data["pairs"], str(data["seal"])
+        if pairs.dtype == np.int64 and pairs.ndim == 2 and pairs.shape[1] == 2 \
+                and seal == _seal(key, pairs):
             return {(int(a), int(b)) for a, b in pairs}
-    except (OSError, ValueError, EOFError):  # none yet, or unreadable
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):  # none, unreadable
         pass
     allowed = compute()
+    pairs = np.array(sorted(allowed), dtype=np.int64).reshape(-1, 2)
     buffer = io.BytesIO()
-    np.save(buffer, np.array(sorted(allowed), dtype=np.int64).reshape(-1, 2))
+    np.savez(buffer, pairs=pairs, seal=np.array(_seal(key, pairs)))
     with contextlib.suppress(OSError, DynsimError):
         atomic_write_bytes(stored, buffer.getvalue())
     return allowed
+
+
+def _seal(key: str, pairs: np.ndarray) -> str:
+    """SHA-256 of a cache entry's key and pairs."""
+    return hashlib.sha256(key.encode() + b"\0" + pairs.tobytes()).hexdigest()
 
 
 def _fuse_capsules(objects: list) -> tuple[list, int]:

@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike
 
 from dynsim._io import captured_stderr
 from dynsim.errors import ModelError
+from dynsim.parallel import openmp_threads_kept
 from dynsim.rigid import Payload
 from dynsim.serial.interface import TorqueParts
 
@@ -199,8 +200,10 @@ class PinocchioArm:
         if q.ndim == 2:
             threads = (os.cpu_count() or 1) if parallel else 1
             tau = np.zeros((model.nv, qp.shape[0]), order="F")
-            pin.rneaInParallel(threads, pin.ModelPool(model, threads), np.asfortranarray(qp.T),
-                               np.asfortranarray(vp.T), np.asfortranarray(ap.T), tau)
+            with openmp_threads_kept():
+                pin.rneaInParallel(threads, pin.ModelPool(model, threads),
+                                   np.asfortranarray(qp.T), np.asfortranarray(vp.T),
+                                   np.asfortranarray(ap.T), tau)
             tau = tau[self._idx_v].T.copy()
         else:
             tau = pin.rnea(model, model.createData(), qp, vp, ap)[self._idx_v]
