@@ -71,3 +71,20 @@ def test_compile_output_overwrites_only_its_own_unedited_urdf(tmp_path, capsys):
     assert out.read_text() == edited
     assert main(["compile", str(PUMA), "-o", str(out), "--force"]) == 0
     assert out.read_text() == first
+
+
+def test_a_cache_that_cannot_be_written_only_costs_time(tmp_path, monkeypatch):
+    """A read-only cache folder (here: under a file, which even root cannot write into)
+    stops nothing: the model is compiled into this process's own temporary folder, and
+    found there again."""
+    from dynsim import compile as compiling
+
+    blocked = tmp_path / "a-file"
+    blocked.write_text("not a folder")
+    monkeypatch.setenv("DYNSIM_CACHE", str(blocked / "cache"))
+    monkeypatch.setattr(compiling, "_SCRATCH", [])
+    first = compile_arm(PUMA)
+    assert compiling.is_dynsim_urdf(first) and not first.is_relative_to(blocked)
+    pin.buildModelFromUrdf(str(first))
+    assert compile_arm(PUMA) == first  # the same file, not compiled again
+    assert blocked.read_text() == "not a folder"

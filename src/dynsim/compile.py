@@ -12,9 +12,12 @@ such an unedited dynsim URDF (or with ``--force``).
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 import re
+import shutil
+import tempfile
 from importlib import metadata
 from pathlib import Path
 
@@ -33,6 +36,26 @@ def cache_dir() -> Path:
     """The folder compiled models are kept in (``$DYNSIM_CACHE`` or ``~/.cache/dynsim``)."""
     env = os.environ.get("DYNSIM_CACHE")
     return Path(env) if env else Path.home() / ".cache" / "dynsim"
+
+
+#: This process's own folder for what the cache folder cannot take (made on first use).
+_SCRATCH: list[Path] = []
+
+
+def write_cached(relative: str, text: str) -> Path:
+    """Write ``text`` to ``cache_dir() / relative`` atomically; returns the path written.
+
+    Where the cache folder cannot be written (a read-only home, a full disk), the file goes
+    to a temporary folder of this process instead, removed when it exits: a cache that
+    cannot be written only costs time, it stops nothing.
+    """
+    try:
+        return atomic_write_text(cache_dir() / relative, text)
+    except DynsimError:
+        if not _SCRATCH:
+            _SCRATCH.append(Path(tempfile.mkdtemp(prefix="dynsim-cache-")))
+            atexit.register(shutil.rmtree, _SCRATCH[0], True)
+        return atomic_write_text(_SCRATCH[0] / relative, text)
 
 
 def mark_urdf(text: str) -> str:
@@ -101,12 +124,12 @@ def render_xacro(macro: str, spec_path: str | Path, name: str) -> Path:
     for part in (spec_path.read_bytes(), macro_path.read_bytes(), name.encode(),
                  metadata.version("dynsim").encode(), metadata.version("xacro").encode()):
         digest.update(hashlib.sha256(part).digest())
-    out = cache_dir() / "urdf" / f"{name}-{digest.hexdigest()[:16]}.urdf"
-    if is_dynsim_urdf(out):
-        return out
+    relative = f"urdf/{name}-{digest.hexdigest()[:16]}.urdf"
+    for folder in (cache_dir(), *_SCRATCH):
+        if is_dynsim_urdf(folder / relative):
+            return folder / relative
     try:
         doc = xacro.process_file(str(macro_path), mappings={"spec": str(spec_path), "name": name})
     except (xacro.XacroException, OSError, KeyError, TypeError, ValueError) as err:
         raise ModelError(f"{spec_path.name}: xacro {macro} failed: {err}") from err
-    atomic_write_text(out, mark_urdf(doc.toprettyxml(indent="  ")))
-    return out
+    return write_cached(relative, mark_urdf(doc.toprettyxml(indent="  ")))

@@ -32,8 +32,7 @@ import numpy as np
 import pinocchio as pin
 import yaml
 
-from dynsim._io import atomic_write_text
-from dynsim.compile import cache_dir, render_xacro
+from dynsim.compile import cache_dir, render_xacro, write_cached
 from dynsim.errors import DynsimError, ModelError
 from dynsim.rigid import Payload
 from dynsim.spatial import Array, matrix_to_rpy, rpy_rate_matrix, rpy_rate_matrix_dot
@@ -89,7 +88,7 @@ def compile_platform(platform: StewartPlatform) -> str:
     digest = hashlib.sha256(text.encode()).hexdigest()[:16]
     spec = cache_dir() / "specs" / f"{platform.name}-{digest}.yaml"
     if not spec.exists():
-        atomic_write_text(spec, text)
+        spec = write_cached(f"specs/{spec.name}", text)
     return str(render_xacro("stewart.urdf.xacro", spec, platform.name))
 
 
