@@ -117,6 +117,13 @@ def test_outputs(tmp_path, capsys, result):
         assert cells[2] == api["verdict"]
         if api["min_cycle_time_s"] is not None:
             assert float(cells[3]) == pytest.approx(api["min_cycle_time_s"], abs=0.005)
+            assert len(cells[3].replace(".", "").lstrip("0")) == 3  # 3 digits: 2.60, not 2.6
+    progress = dict(line.split("] ", 1)[1].split(": ", 1) for line in printed.err.splitlines()
+                    if line.startswith("["))
+    for name, api in expected.items():  # the progress lines say what the table says
+        assert progress[name].startswith(api["verdict"]), (name, progress[name])
+        if api["min_cycle_time_s"] is not None:
+            assert f"min cycle {api['min_cycle_time_s']:.2f} s" in progress[name]
     assert (out / "robots" / "ur5" / "motion.csv").exists()
     for fig in ("joint_angles.png", "joint_torques.png", "torque_speed.png"):
         assert (out / "robots" / "ur5" / fig).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -117,6 +117,16 @@ def test_verdicts_have_distinct_styles_and_unreachable_says_where():
     assert len(texts(fig.axes[1])) == 3  # ur3 has no numbers: nothing but the first panel's
 
 
+def test_an_orientation_miss_is_not_reported_as_a_distance():
+    """z1 on the default task: its best attempt meets the position to 1e-12 m and misses
+    the orientation by 0.37°; the chart says so instead of "8.9e-10 mm off"."""
+    twisted = {**ROWS[3], "reasons": [{**UNREACHABLE, "value": 8.93e-13}]}
+    fig = plots.comparison_chart([ROWS[0], {**twisted, "verdict": verdict(twisted)}])
+    cycle = texts(fig.axes[0])
+    assert "unreachable at t = 2.645 s, position met, orientation off" in cycle
+    assert not any("mm off" in text for text in cycle)
+
+
 def test_ratio_panels_have_a_line_at_one():
     fig = plots.comparison_chart(ROWS)
     for ax, (_, _, ratio) in zip(fig.axes, METRICS, strict=True):

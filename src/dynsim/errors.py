@@ -107,3 +107,19 @@ class WorkspaceError(DynsimError):
         self.time = time
         self.leg = leg
         self.reason = reason
+
+
+#: A best IK attempt within this distance [m] of the pose misses it in orientation.
+POSITION_MET_M = 1e-6
+
+
+def unreachable_miss(position_error: float) -> str:
+    """How an unreachable path's best IK attempt misses, in a few words.
+
+    Its position error [m] in mm, or "orientation off" where the position is met (to
+    :data:`POSITION_MET_M`) and the attempt fails on the orientation only (the reason's
+    message gives both errors).
+    """
+    if position_error < POSITION_MET_M:
+        return "position met, orientation off"
+    return f"{position_error * 1e3:.3g} mm off"

@@ -28,8 +28,8 @@ def print_json(data: Any) -> None:
 
 
 def _cell(value: Any) -> str:
-    if isinstance(value, float):
-        return f"{value:.3g}"
+    if isinstance(value, float):  # three significant digits, trailing zeros kept (2.60)
+        return f"{value:#.3g}".rstrip(".")
     return "-" if value is None else str(value)
 
 

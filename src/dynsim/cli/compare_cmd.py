@@ -50,7 +50,7 @@ def _compare(args: argparse.Namespace) -> int:
     from dynsim.catalog import catalog
     from dynsim.errors import DynsimError
     from dynsim.evaluation.compare import compare
-    from dynsim.evaluation.ranking import criterion_function
+    from dynsim.evaluation.ranking import criterion_function, verdict
     from dynsim.evaluation.report import write_report
     from dynsim.serial.robot import load_robot
     from dynsim.specs.task import load_task
@@ -72,8 +72,11 @@ def _compare(args: argparse.Namespace) -> int:
     start = time.perf_counter()
 
     def progress(k: int, count: int, ev) -> None:
-        state = (f"feasible, min cycle {ev.min_cycle_time_s:.2f} s" if ev.feasible else
-                 f"infeasible: {ev.reasons[0].kind}")
+        kind = verdict({"feasible": ev.feasible, "min_cycle_time_s": ev.min_cycle_time_s,
+                        "reasons": [r.to_dict() for r in ev.reasons]})
+        state = kind if ev.feasible else f"{kind} ({ev.reasons[0].kind})"
+        if ev.min_cycle_time_s is not None:
+            state += f", min cycle {ev.min_cycle_time_s:.2f} s"
         print(f"[{k}/{count}] {ev.robot}: {state}", file=sys.stderr, flush=True)
 
     result = compare(task, names, criterion=args.criterion, motor=not args.rigid,

@@ -12,6 +12,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 
 from dynsim._io import atomic_directory, safe_filename, to_json
+from dynsim.errors import unreachable_miss
 from dynsim.evaluation.ranking import VERDICTS, verdict
 from dynsim.motion.summary import motion_csv
 from dynsim.parallel import fork_map
@@ -238,7 +239,7 @@ def _unreachable_md(rows: list[dict]) -> str:
         why = next(r for r in row["reasons"] if r["kind"] == "unreachable")
         where = [] if why["time_s"] is None else [f"t = {why['time_s']:.3f} s"]
         if why["value"] is not None:
-            where.append(f"best attempt {why['value'] * 1e3:.3g} mm off")
+            where.append(f"best attempt {unreachable_miss(why['value'])}")
         lines.append(f"- **{row['name']}** ({', '.join(where) or 'where unknown'}): "
                      f"{why['message']}")
     if not lines:

@@ -8,7 +8,7 @@ from collections.abc import Mapping, Sequence
 from matplotlib.axes import Axes
 from matplotlib.patches import Patch
 
-from dynsim.errors import DynsimError
+from dynsim.errors import DynsimError, unreachable_miss
 from dynsim.plots._figure import Figure
 
 METRICS = (
@@ -60,9 +60,10 @@ def _missing(row: Mapping, key: str) -> str:
     if kind != UNREACHABLE:
         return "n/a"
     where = next(r for r in row["reasons"] if r["kind"] == "unreachable")
-    off = "" if where["value"] is None else f", {where['value'] * 1e3:.3g} mm off"
+    off = "" if where["value"] is None else f", {unreachable_miss(where['value'])}"
     at = "" if where["time_s"] is None else f" at t = {where['time_s']:.3f} s"
     return f"unreachable{at}{off}"
+
 
 
 def _panel(ax: Axes, rows: Sequence[Mapping], key: str, cap: float | None,
