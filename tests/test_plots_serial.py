@@ -119,8 +119,8 @@ def test_torque_speed_plots_rpm_and_counts_points_outside_the_rectangle():
     outside = [1, 2, 3, 5]
     np.testing.assert_allclose(ax.collections[-1].get_offsets(),
                                np.c_[qd[outside, 0] * RPM, tau[outside, 0]])
-    assert ax.get_title() == "a: 4 of 6 samples outside"
-    assert fig.axes[1].get_title() == "b: 0 of 6 samples outside"
+    assert ax.get_title() == "a: 4 of 6 outside"
+    assert fig.axes[1].get_title() == "b: 0 of 6 outside"
     boundary = ax.get_lines()[1].get_xydata()
     np.testing.assert_allclose(np.abs(boundary), np.tile([RPM, 10.0], (len(boundary), 1)))
     assert ax.get_xlabel() == "speed [r.p.m.]" and ax.get_ylabel() == "torque [N·m]"
@@ -134,13 +134,13 @@ def test_torque_speed_curve_and_polygon_envelopes():
     fig = plots.torque_speed(qd, tau, ["a", "b"], envelope=[curve, square])
     # 0.5 rad/s = 4.8 rpm -> 10 N·m: 5 inside; 1.2 rad/s = 11.5 rpm -> 3.5 N·m: 5 outside;
     # 0 rpm: 12 outside; 0.9 rad/s = 8.6 rpm -> 6.4 N·m: 9 outside; 4.8 rpm: 12 outside
-    assert fig.axes[0].get_title() == "a: 5 of 6 samples outside"
-    assert fig.axes[1].get_title() == "b: 0 of 6 samples outside"
+    assert fig.axes[0].get_title() == "a: 5 of 6 outside"
+    assert fig.axes[1].get_title() == "b: 0 of 6 outside"
     # a speed limit of 0.4 rad/s also cuts the curve: the 0.5 rad/s point falls outside
     limited = plots.torque_speed(qd, tau, ["a", "b"], velocity_limits=[0.4, 1.0],
                                  envelope=[curve, None])
-    assert limited.axes[0].get_title() == "a: 6 of 6 samples outside"
-    assert limited.axes[1].get_title() == "b: 0 of 6 samples outside"
+    assert limited.axes[0].get_title() == "a: 6 of 6 outside"
+    assert limited.axes[1].get_title() == "b: 0 of 6 outside"
 
 
 def test_torque_speed_prismatic_units_and_no_envelope():

@@ -270,7 +270,7 @@ def torque_speed(qd, tau, joint_names: Sequence[str], prismatic=None, velocity_l
         if inside is not None:
             out = ~inside(speed, tau[:, i])
             ax.scatter(speed[out], tau[:, i][out], color="red", s=10, zorder=3)
-            ax.set_title(f"{joint_names[i]}: {int(out.sum())} of {len(out)} samples outside",
+            ax.set_title(f"{joint_names[i]}: {int(out.sum())} of {len(out)} outside",
                          fontsize="medium", color="red" if out.any() else "black")
         ax.set_xlabel(f"speed [{unit.speed_unit}]")
         ax.set_ylabel(unit.effort_label)
