@@ -187,6 +187,8 @@ def test_a_live_run_is_not_disturbed(tmp_path):
     _fake_staging(tmp_path, ".dynsim-out.l1ve.tmp", os.getppid())
     with pytest.raises(DynsimError, match="another dynsim run"), atomic_directory(out):
         pass
+    with pytest.raises(DynsimError, match="another dynsim run"):
+        check_output_folder(out)  # said before any work, as every bad --out is
     assert (tmp_path / ".dynsim-out.l1ve.tmp").exists()
 
 

@@ -83,6 +83,7 @@ def check_output_folder(path: str | os.PathLike[str]) -> Path:
                                   "--out)")
     except OSError as err:
         raise DynsimError(f"{path}: cannot write the output folder ({err.strerror})") from err
+    _staging_folders(path)  # another run writing it now: said before any work, not after
     shutil.rmtree(_make_staging(path))  # the one sure test that the folder can be written
     return path
 
@@ -230,14 +231,25 @@ def _staging_alive(folder: Path, target: Path) -> bool | None:
                       "folder; wait for it or choose another --out")
 
 
-def _remove_stale_staging(path: Path) -> None:
-    """Remove staging folders for ``path`` left by killed runs (beside it and inside it)."""
+def _staging_folders(path: Path) -> list[Path]:
+    """Staging folders for ``path`` left by killed runs (beside it and inside it).
+
+    Raises:
+        DynsimError: one is alive (another dynsim run is writing ``path``).
+    """
     places = [path.parent, path] if _exists(path) else [_existing_parent(path)]
+    stale = []
     for place in places:
         with contextlib.suppress(OSError):
-            for entry in place.iterdir():
-                if entry.is_dir() and _staging_alive(entry, path) is False:
-                    shutil.rmtree(entry, ignore_errors=True)
+            stale += [entry for entry in place.iterdir()
+                      if entry.is_dir() and _staging_alive(entry, path) is False]
+    return stale
+
+
+def _remove_stale_staging(path: Path) -> None:
+    """Remove staging folders for ``path`` left by killed runs (beside it and inside it)."""
+    for entry in _staging_folders(path):
+        shutil.rmtree(entry, ignore_errors=True)
 
 
 # -- committing -------------------------------------------------------------------------------
