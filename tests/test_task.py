@@ -104,6 +104,8 @@ def test_unknown_name_lists_bundled_tasks():
 def test_missing_path_raises_spec_error(tmp_path):
     with pytest.raises(SpecError, match="no such task file"):
         load_task(tmp_path / "missing.yaml")
+    with pytest.raises(SpecError, match=f"{tmp_path}: is a folder; expected a task .yaml"):
+        load_task(tmp_path)
 
 
 def replace(old, new):

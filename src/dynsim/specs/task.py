@@ -501,7 +501,8 @@ def load_task(name_or_path: str | os.PathLike[str]) -> Task:
     """
     path = locate(name_or_path, TASKS_DIR, "task")
     if not path.is_file():
-        raise SpecError(str(path), "", "no such task file")
+        raise SpecError(str(path), "", "is a folder; expected a task .yaml file"
+                        if path.is_dir() else "no such task file")
     return parse_task(read_yaml(path), source=str(path))
 
 

@@ -162,7 +162,8 @@ def load_sweep(path: str | os.PathLike[str]) -> SweepSpec:
     """Read and validate a sweep file (see the module schema)."""
     path = Path(path)
     if not path.is_file():
-        raise SpecError(str(path), "", "no such sweep file")
+        raise SpecError(str(path), "", "is a folder; expected a sweep .yaml file"
+                        if path.is_dir() else "no such sweep file")
     return parse_sweep(read_yaml(path), str(path), path.parent)
 
 
