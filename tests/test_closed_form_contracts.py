@@ -126,13 +126,23 @@ def test_a_ur5_near_its_wrist_singularity_keeps_every_digit(robot_by_name, q5):
                                    pose, atol=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="at an exact UR wrist singularity θ6 = 0 is taken, and "
-                   "with d5 ≠ 0 that can leave the planar three-link part out of reach although "
-                   "another θ6 reaches the pose (open: see docs/mutation_serial.md)")
-def test_a_ur5_exactly_at_its_wrist_singularity_has_a_branch(robot_by_name):
-    robot = robot_by_name("ur5")
-    q = np.array([3.4495, 3.4827, 0.0867, -2.4225, 0.0, -1.3191])
-    assert not np.isnan(robot.ik_branches(robot.forward_kinematics(q)[None])).all()
+@pytest.mark.parametrize("name", ["ur5", "ur10"])
+def test_a_ur_exactly_at_its_wrist_singularity_has_branches_that_reach(robot_by_name, name):
+    """At θ5 = 0 or π the axes 2, 3, 4 and 6 are parallel and θ6 is free; θ6 = 0 can leave
+    the planar part out of reach (d5 ≠ 0) although another θ6 reaches the pose. Every
+    pose made at an exact singularity has branches, and each branch reaches it."""
+    robot = robot_by_name(name)
+    rng = np.random.default_rng(3)
+    q = np.clip(rng.uniform(-np.pi, np.pi, (40, 6)), robot.lower_limits, robot.upper_limits)
+    q[:20, 4], q[20:, 4] = 0.0, np.pi
+    q[0] = [3.4495, 3.4827, 0.0867, -2.4225, 0.0, -1.3191]  # θ6 = 0 misses here (UR5)
+    poses = robot.forward_kinematics(q)
+    branches = robot.ik_branches(poses)
+    for pose, found in zip(poses, branches, strict=True):
+        found = found[~np.isnan(found).any(axis=1)]
+        assert len(found), pose
+        np.testing.assert_allclose(robot.forward_kinematics(found),
+                                   np.broadcast_to(pose, (len(found), 4, 4)), atol=1e-9)
 
 
 def test_an_unreachable_pose_has_no_branch_and_no_warning():

@@ -37,6 +37,9 @@ STRUCTURE = 1e-10
 #: |sin θ5| below which the wrist is singular [-].
 SINGULAR = 1e-12
 
+#: θ6 values tried at an exact UR wrist singularity, a full turn (see :func:`_ur`).
+WRIST_TURNS = 720
+
 #: Slack on |cos| and |sin| beyond 1 still taken as the boundary of the workspace [-].
 SLACK = 1e-12
 
@@ -177,15 +180,29 @@ def _ur(t: DHTable, m: np.ndarray) -> np.ndarray:
                    np.arctan2(-u[..., 1] * turn, u[..., 0] * turn), 0.0)
     th1w = np.broadcast_to(th1[..., None], th5.shape)
     shoulder = inverse(_link(th1, d[0], a[0], alpha[0])) @ m[:, None]  # A1⁻¹ m, (T, 2, 4, 4)
-    wrist = _link(th5, d[4], a[4], alpha[4]) @ _link(th6, d[5], 0.0, 0.0)  # A5 A6
-    m14 = shoulder[:, :, None] @ inverse(wrist)  # = A2 A3 A4
-    rot14 = m14[..., :3, :3]
-    # the origin of DH frame 3 in frame 1: A4's offset d4 runs along the parallel axes, out
-    # of the plane of the three-link problem, so only a4 enters it
-    p3 = m14[..., :2, 3] - a[3] * rot14[..., :2, 0]
-    x, y = p3[..., 0, None], p3[..., 1, None]
     a2, a3 = a[1], a[2]
-    th3 = _SIGNS * np.arccos(_boundary((x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3)))
+
+    def planar(at, th5_, th6_):  # A2 A3 A4 = A1⁻¹ m (A5 A6)⁻¹, and cos θ3 of the 3-link part
+        m14_ = at @ inverse(_link(th5_, d[4], a[4], alpha[4]) @ _link(th6_, d[5], 0.0, 0.0))
+        # the origin of DH frame 3 in frame 1: A4's offset d4 runs along the parallel axes,
+        # out of the plane of the three-link problem, so only a4 enters it
+        p3_ = m14_[..., :2, 3] - a[3] * m14_[..., :2, 0]
+        return m14_, p3_, ((p3_ ** 2).sum(-1) - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+
+    m14, p3, cos3 = planar(shoulder[:, :, None], th5, th6)
+    stuck = (np.abs(sin5) <= SINGULAR) & (np.abs(cos3) > 1.0 + SLACK)
+    if stuck.any():  # at the wrist singularity θ6 is free: the one nearest 0 that reaches
+        t_, s_, _ = np.nonzero(stuck)
+        turns = wrap_angle(np.linspace(0.0, 2 * np.pi, WRIST_TURNS, endpoint=False))
+        _, _, c3 = planar(shoulder[t_, s_][:, None], th5[stuck][:, None], turns)
+        fits = np.abs(c3) <= 1.0
+        best = np.argmin(np.where(fits, np.abs(turns), np.inf), axis=1)
+        th6 = th6.copy()
+        th6[stuck] = np.where(fits.any(axis=1), turns[best], 0.0)
+        m14, p3, cos3 = planar(shoulder[:, :, None], th5, th6)
+    rot14 = m14[..., :3, :3]
+    x, y = p3[..., 0, None], p3[..., 1, None]
+    th3 = _SIGNS * np.arccos(_boundary(cos3[..., None]))
     th2 = np.arctan2(y, x) - np.arctan2(a3 * np.sin(th3), a2 + a3 * np.cos(th3))
     th4 = np.arctan2(rot14[..., 1, 0], rot14[..., 0, 0])[..., None] - th2 - th3
     shape = th3.shape
