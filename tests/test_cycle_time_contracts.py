@@ -171,3 +171,15 @@ def test_torque_parts_default_to_the_rigid_body_as_inverse_dynamics_does(robot_b
     np.testing.assert_allclose(torque_parts(puma, motion).at(1.0), rigid, rtol=1e-12,
                                atol=1e-9)
     assert not np.allclose(torque_parts(puma, motion, motor=True).at(1.0), rigid)
+
+
+@pytest.mark.parametrize("unit", [1e-9, 1e9])
+def test_the_bound_does_not_depend_on_the_torque_unit(unit):
+    """Torques and limits in another unit (mN·m, MN·m, ...) give the same speed-up: every
+    case of this file's first test, and a cruise at the limit with its viscous part."""
+    cases = [([[0.0]], [[0.0]], [[0.1]], [0.5], np.sqrt(5)),
+             ([[0.1]], [[0.05]], [[0.0]], [0.3], 4.0),
+             ([[1.0]], [[2.0]], [[3.0]], [10.0], (-2 + np.sqrt(112)) / 6)]
+    for static, viscous, inertial, limit, speed_scale in cases:
+        scaled = _bound(*(unit * np.array(x) for x in (static, viscous, inertial, limit)))
+        assert scaled.speed_scale == pytest.approx(speed_scale, rel=1e-12)

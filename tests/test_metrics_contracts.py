@@ -370,3 +370,30 @@ def test_an_unreachable_placement_reports_where_the_path_fails(robot_by_name, ta
 
 def test_the_evaluation_checks_collisions_by_default(ur10):
     assert ur10.min_clearance_m is not None and ur10.min_clearance_m > 0
+
+
+def test_no_time_optimal_traversal_keeps_the_scaled_time_without_a_warning(
+        robot_by_name, task, monkeypatch):
+    """time_optimal returns None where the static torque reaches a limit between the
+    evaluation's samples (its own grid is finer): the cycle time is then the scaled one."""
+    monkeypatch.setattr(metrics, "time_optimal", lambda *args: None)
+    ev = _quick(robot_by_name("ur10"), task)
+    assert (ev.cycle_time_method, ev.time_optimal) == ("scaled", None)
+    assert (ev.min_cycle_time_s, ev.binding) == (ev.scaled_cycle_time_s, ev.scaled_binding)
+    assert not [w for w in ev.warnings if "time-optimal" in w]
+
+
+def test_an_unreachable_row_still_names_the_drive_model(robot_by_name, task):
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.0]
+    ev = _quick(robot_by_name("puma560"), task, base=far)
+    assert [r.kind for r in ev.reasons] == ["unreachable"]
+    assert ev.drive_model == "rigid body + drive (rotor inertia, friction)"
+
+
+def test_the_planned_motion_is_checked_for_collisions_by_default(robot_by_name, task, ur10):
+    """The payload search and `dynsim motion` take the evaluation's branch: the default is
+    the collision-checked one, with its clearance."""
+    motion, check = metrics.planned_motion(robot_by_name("ur10"), task)
+    assert check is not None and check.min_clearance_m == ur10.min_clearance_m
+    np.testing.assert_array_equal(motion.q, ur10.motion.q)
