@@ -173,7 +173,7 @@ def test_torque_parts_default_to_the_rigid_body_as_inverse_dynamics_does(robot_b
     assert not np.allclose(torque_parts(puma, motion, motor=True).at(1.0), rigid)
 
 
-@pytest.mark.parametrize("unit", [1e-9, 1e9])
+@pytest.mark.parametrize("unit", [1e-15, 1e-9, 1e9])
 def test_the_bound_does_not_depend_on_the_torque_unit(unit):
     """Torques and limits in another unit (mN·m, MN·m, ...) give the same speed-up: every
     case of this file's first test, and a cruise at the limit with its viscous part."""
@@ -183,3 +183,22 @@ def test_the_bound_does_not_depend_on_the_torque_unit(unit):
     for static, viscous, inertial, limit, speed_scale in cases:
         scaled = _bound(*(unit * np.array(x) for x in (static, viscous, inertial, limit)))
         assert scaled.speed_scale == pytest.approx(speed_scale, rel=1e-12)
+
+
+def test_a_torque_that_dips_to_the_opposite_limit_binds_where_it_first_reaches_it():
+    """τ(s) = −9.5 − 1.5 s + s² against ±10 N·m reaches −10 at s = 0.5 (and leaves it at
+    s = 1); the +10 side only at s ≈ 5.2."""
+    bound = _bound([[-9.5]], [[-1.5]], [[1.0]], [10.0])
+    assert (bound.limit, bound.joint, bound.sample) == ("torque", 0, 0)
+    assert bound.speed_scale == pytest.approx(0.5, rel=1e-12)
+
+
+def test_a_joint_resting_on_its_limit_binds_nothing_and_a_small_drive_its_opposite_limit():
+    """Joint 0 holds exactly its 10 N·m limit and does not move (its torque never changes):
+    no bound. Joint 1, a 0.5 N·m drive on its limit, is pulled inward by −0.2 s: it binds
+    where 0.5 − 0.2 s reaches −0.5, at s = 5. No RuntimeWarning either way."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        bound = _bound([[10.0, 0.5]], [[0.0, -0.2]], [[0.0, 0.0]], [10.0, 0.5])
+    assert (bound.limit, bound.joint, bound.sample) == ("torque", 1, 0)
+    assert bound.speed_scale == pytest.approx(5.0, rel=1e-12)
