@@ -397,3 +397,21 @@ def test_the_planned_motion_is_checked_for_collisions_by_default(robot_by_name, 
     motion, check = metrics.planned_motion(robot_by_name("ur10"), task)
     assert check is not None and check.min_clearance_m == ur10.min_clearance_m
     np.testing.assert_array_equal(motion.q, ur10.motion.q)
+
+
+@pytest.mark.parametrize(("free", "chosen"), [(7, 7), (8, 0), (None, 0)])
+def test_up_to_max_branches_are_tried_for_a_collision_free_one(monkeypatch, free, chosen):
+    """Branches nearest the seed first: the first collision-free one among the first
+    MAX_BRANCHES (8), else the nearest with its contacts (here only branch ``free`` is free)."""
+    assert metrics.MAX_BRANCHES == 8
+    checked = []
+
+    def check(robot, motion, task):
+        checked.append(motion)
+        return dataclasses.make_dataclass("Check", ["collision_free"])(motion == free)
+
+    monkeypatch.setattr(metrics, "plans", lambda *args, **kwargs: iter(range(12)))
+    monkeypatch.setattr(metrics, "check_motion", check)
+    motion, found = metrics.planned_motion(None, None)
+    assert motion == chosen and found.collision_free == (free == chosen)
+    assert checked == list(range(8))  # the 9th branch is never checked
