@@ -415,3 +415,9 @@ def test_up_to_max_branches_are_tried_for_a_collision_free_one(monkeypatch, free
     motion, found = metrics.planned_motion(None, None)
     assert motion == chosen and found.collision_free == (free == chosen)
     assert checked == list(range(8))  # the 9th branch is never checked
+
+
+def test_collisions_off_checks_nothing(robot_by_name, task):
+    """(On by default: test_the_evaluation_checks_collisions_by_default.)"""
+    still = replace(task, waypoints=np.stack([task.waypoints[0]] * 2), dwell=np.zeros(2))
+    assert _quick(robot_by_name("ur10"), still, optimal=False).min_clearance_m is None
