@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import io
+import os
+import re
 import textwrap
 from dataclasses import replace
+from pathlib import Path
 
 import coal
 import numpy as np
@@ -189,6 +193,71 @@ def test_the_evaluation_takes_a_collision_free_branch_where_the_nearest_collides
     assert ev.feasible and np.array_equal(ev.motion.q, chosen.q)
     blind = dynsim.evaluate(robot, task, base=task.base_for("ur5"), collisions=False)
     assert np.array_equal(blind.motion.q, nearest.q)  # without collisions: the nearest branch
+
+
+def test_giving_up_at_a_contact_drops_only_motions_with_a_sample_in_contact(robot_by_name):
+    robot, chosen, task = default_motion(robot_by_name, "ur5")
+    nearest = dynsim.plan(robot, task)  # its upper arm goes through the table (test above)
+    assert check_motion(robot, nearest, task, give_up_at_contact=True) is None
+    assert not check_motion(robot, nearest, task).collision_free  # measured in full on request
+    fresh = replace(chosen, t=chosen.t.copy())  # the same motion, not yet checked
+    quick = check_motion(robot, fresh, task, give_up_at_contact=True)
+    full = check_motion(robot, chosen, task)
+    assert quick.collision_free and quick.min_clearance_m == full.min_clearance_m
+    assert (quick.evaluations, quick.closest) == (full.evaluations, full.closest)
+
+
+def test_the_collision_matrix_kept_on_disk_is_the_one_sampled(robot_by_name, tmp_path,
+                                                               monkeypatch):
+    from dynsim.geometry import collision_pinocchio_backend as backend
+
+    robot, motion, task = default_motion(robot_by_name, "ur5")
+    monkeypatch.setenv("DYNSIM_CACHE", str(tmp_path))
+    monkeypatch.setattr(backend, "_ALLOWED", {})
+    sampled = [p.names for p in collision_scene(robot, motion, task).pairs]  # sampled, stored
+    (stored,) = (tmp_path / "collision_pairs").glob("*.npz")
+    good = stored.read_bytes()
+    monkeypatch.setattr(backend, "_ALLOWED", {})
+    with monkeypatch.context() as m:  # from the disk alone: nothing is sampled
+        m.setattr(backend, "allowed_body_pairs", lambda *a: pytest.fail("sampled again"))
+        assert [p.names for p in collision_scene(robot, motion, task).pairs] == sampled
+    with np.load(stored) as data:
+        edited = io.BytesIO()  # well formed, one pair more, the seal kept: not trusted
+        np.savez(edited, pairs=np.vstack([data["pairs"], [[1, 2]]]), seal=data["seal"])
+    for junk in (b"", b"not an archive", good[: len(good) // 2], edited.getvalue()):
+        stored.write_bytes(junk)  # such an entry is sampled again, and written again
+        monkeypatch.setattr(backend, "_ALLOWED", {})
+        assert [p.names for p in collision_scene(robot, motion, task).pairs] == sampled
+        assert stored.read_bytes() == good
+    monkeypatch.setattr(backend, "_ALLOWED", {})
+    larger = replace(motion, payload=replace(motion.payload,
+                                             inertia=4.0 * motion.payload.inertia_matrix))
+    collision_scene(robot, larger, task)  # a payload box twice the size: another matrix
+    assert len(list((tmp_path / "collision_pairs").glob("*.npz"))) == 2
+
+
+def test_a_changed_mesh_file_is_another_collision_geometry(robot_by_name, tmp_path):
+    """The matrices on disk are keyed by the geometry's source: the URDF and every mesh
+    file it uses, with their sizes and modification times."""
+    from dynsim.geometry import collision_pinocchio_backend as backend
+    from dynsim.geometry.files import package_roots
+
+    urdf = robot_by_name("ur5").urdf_path
+    roots = tuple(map(str, package_roots(str(urdf))))
+    text = urdf.read_text()
+    meshes = sorted(set(re.findall(r'filename="(package://[^"]+/collision/[^"]+)"', text)))
+    copy = tmp_path / "ur5.urdf"
+    for uri in meshes:
+        source = resolve_mesh(uri, urdf)
+        (tmp_path / Path(source).name).write_bytes(Path(source).read_bytes())
+        text = text.replace(uri, str(tmp_path / Path(source).name))
+    copy.write_text(text)
+    first = backend.robot_geometry(str(copy), roots).source
+    assert all(str(tmp_path / Path(uri).name) in first for uri in meshes)
+    mesh = tmp_path / Path(meshes[2]).name
+    os.utime(mesh, ns=(mesh.stat().st_atime_ns, mesh.stat().st_mtime_ns + 10**9))
+    backend.robot_geometry.cache_clear()
+    assert backend.robot_geometry(str(copy), roots).source != first
 
 
 def test_a_box_on_a_straight_segment_makes_the_ur5_infeasible(robot_by_name):

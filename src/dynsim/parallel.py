@@ -8,6 +8,9 @@ takes any executor with ``submit`` (a :class:`distributed.Client` qualifies).
 :func:`fork_map` shares a few jobs on objects already loaded here (the robots of one
 ``compare``, its figures and 3-D pages) among forked processes on the idle cores: no
 cluster to start, nothing to pickle but the results.
+
+:func:`one_blas_thread` keeps numpy's BLAS on one thread while dynsim computes (the
+evaluation, the placement search, the payload search and every CLI command).
 """
 
 from __future__ import annotations
@@ -22,6 +25,9 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from dynsim.errors import DynsimError
+
+#: The threadpoolctl controller of this process's thread pools (:func:`_thread_pools`).
+_POOLS: Any = None
 
 #: Seconds to wait for a scheduler to answer.
 CONNECT_TIMEOUT_S = 30.0
@@ -70,6 +76,52 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         raise DynsimError(f"cannot start a Dask LocalCluster of {n} processes: {err}") from err
     with cluster, Client(cluster) as client:
         yield client
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Keep numpy's BLAS on one thread inside (a context manager, and a decorator).
+
+    dynsim's matrix products are small (a few joints by a few hundred samples) and many;
+    OpenBLAS spreads each over every core, which costs more than it gives and stalls
+    whenever another process holds a core: with the second core busy, the Panda's
+    time-optimal timing took 117 ms with two BLAS threads and 34 ms with one (the LP
+    set-up of toppra multiplies 91 × 43 matrices). Parallel work is done by processes
+    instead (:func:`fork_map`, :func:`dask_client`). The previous limit is restored on
+    exit; nesting is cheap (~10 µs).
+    """
+    with _thread_pools().limit(limits=1, user_api="blas"):
+        yield
+
+
+@contextlib.contextmanager
+def openmp_threads_kept() -> Iterator[None]:
+    """OpenMP's thread count as it was, again on exit.
+
+    Pinocchio's ``rneaInParallel`` sets OpenMP's thread count for the whole process (to
+    the threads it is given): without this, one batched call would leave the user's
+    other OpenMP code on one thread.
+    """
+    pools = _thread_pools("openmp").select(user_api="openmp").lib_controllers
+    counts = [pool.get_num_threads() for pool in pools]
+    try:
+        yield
+    finally:
+        for pool, count in zip(pools, counts, strict=True):
+            pool.set_num_threads(count)
+
+
+def _thread_pools(api: str = "blas") -> Any:
+    """The threadpoolctl controller of this process's thread pools, made on first use.
+
+    Made again if it holds no pool of ``api`` (the library may have been loaded since:
+    Pinocchio loads OpenMP).
+    """
+    global _POOLS
+    if _POOLS is None or not _POOLS.select(user_api=api).lib_controllers:
+        from threadpoolctl import ThreadpoolController
+        _POOLS = ThreadpoolController()
+    return _POOLS
 
 
 def idle_cores() -> int:

@@ -18,21 +18,30 @@ Distances are signed (negative: penetration depth, by EPA).
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import io
+import zipfile
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from dynsim.errors import ModelError
+from dynsim._io import atomic_write_bytes
+from dynsim.compile import cache_dir
+from dynsim.errors import DynsimError, ModelError
 from dynsim.geometry.pairs_pinocchio_backend import allowed_body_pairs
 
 PAYLOAD = "payload"
 
 #: Allowed-collision matrices already sampled, by (robot geometry, samples, payload).
 _ALLOWED: dict[tuple, set] = {}
+
+#: Version of the allowed-collision matrices kept on disk (bump it when the rule changes).
+ACM_CACHE_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -44,11 +53,15 @@ class RobotGeometry:
             relative to their parent joint.
         links: the URDF link each object belongs to.
         description: what was simplified, for reports.
+        source: the URDF and mesh files it was built from, each with its size and
+            modification time, and the mesh folders (a key of the allowed-collision
+            matrices kept on disk).
     """
 
     objects: tuple[pin.GeometryObject, ...]
     links: tuple[str, ...]
     description: str
+    source: str = ""
 
 
 @cache
@@ -68,6 +81,10 @@ def robot_geometry(urdf: str, package_dirs: tuple[str, ...]) -> RobotGeometry:
     except (RuntimeError, ValueError) as err:
         raise ModelError(f"{urdf}: Pinocchio cannot load the collision geometry ({err})"
                          ) from err
+    files = [urdf] + sorted({obj.meshPath for obj in gm.geometryObjects
+                             if obj.meshPath and Path(obj.meshPath).is_file()})
+    source = "|".join(f"{Path(f).resolve()}:{Path(f).stat().st_size}:{Path(f).stat().st_mtime_ns}"
+                      for f in files) + "|" + "|".join(package_dirs)
     objects, hulls = [], 0
     for obj in gm.geometryObjects:
         geo = obj.geometry
@@ -84,7 +101,40 @@ def robot_geometry(urdf: str, package_dirs: tuple[str, ...]) -> RobotGeometry:
     parts += [f"{capsules} capsules"] if capsules else []
     parts += [f"{merged} links' boxes and hulls as one hull each"] if merged else []
     return RobotGeometry(tuple(objects), tuple(model.frames[o.parentFrame].name for o in objects),
-                         ", ".join(parts) or "primitives")
+                         ", ".join(parts) or "primitives", source)
+
+
+def _stored_pairs(key: str, compute) -> set[tuple[int, int]]:
+    """``compute()``'s allowed-collision matrix, kept on disk under ``<cache>/collision_pairs``.
+
+    Sampling 2,000 configurations takes ~0.08 s a robot, again in every process; the
+    matrix depends only on what ``key`` says (the URDF and mesh files, the samples, the
+    payload box, the Pinocchio and coal versions and the rule's version). An entry holds
+    its key and a SHA-256 of key and pairs: one that does not match (unreadable, edited,
+    another key's) is computed again; a cache that cannot be written only costs time.
+    """
+    stored = (cache_dir() / "collision_pairs"
+              / f"{hashlib.sha256(key.encode()).hexdigest()[:20]}.npz")
+    try:
+        with np.load(stored, allow_pickle=False) as data:
+            pairs, seal = data["pairs"], str(data["seal"])
+        if pairs.dtype == np.int64 and pairs.ndim == 2 and pairs.shape[1] == 2 \
+                and seal == _seal(key, pairs):
+            return {(int(a), int(b)) for a, b in pairs}
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):  # none, unreadable
+        pass
+    allowed = compute()
+    pairs = np.array(sorted(allowed), dtype=np.int64).reshape(-1, 2)
+    buffer = io.BytesIO()
+    np.savez(buffer, pairs=pairs, seal=np.array(_seal(key, pairs)))
+    with contextlib.suppress(OSError, DynsimError):
+        atomic_write_bytes(stored, buffer.getvalue())
+    return allowed
+
+
+def _seal(key: str, pairs: np.ndarray) -> str:
+    """SHA-256 of a cache entry's key and pairs."""
+    return hashlib.sha256(key.encode() + b"\0" + pairs.tobytes()).hexdigest()
 
 
 def _fuse_capsules(objects: list) -> tuple[list, int]:
@@ -230,9 +280,11 @@ class CollisionScene:
                                                            np.ravel(flange[1]), flange[0]],
                                                      12).tobytes())
         if key not in _ALLOWED:
-            _ALLOWED[key] = allowed_body_pairs(model, gm, len(geometry.objects),
-                                               self.payload_index, configurations,
-                                               always_fraction)
+            _ALLOWED[key] = _stored_pairs(
+                f"{ACM_CACHE_VERSION}|{pin.__version__}|{coal.__version__}|{geometry.source}|"
+                f"{len(geometry.objects)}|{key[1:]}",
+                lambda: allowed_body_pairs(model, gm, len(geometry.objects), self.payload_index,
+                                           configurations, always_fraction))
         allowed = _ALLOWED[key]
         self.pairs = self._pairs(allowed)
         for p in self.pairs:
