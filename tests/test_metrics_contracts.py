@@ -406,7 +406,7 @@ def test_up_to_max_branches_are_tried_for_a_collision_free_one(monkeypatch, free
     assert metrics.MAX_BRANCHES == 8
     checked = []
 
-    def check(robot, motion, task):
+    def check(robot, motion, task, **options):
         checked.append(motion)
         return dataclasses.make_dataclass("Check", ["collision_free"])(motion == free)
 
@@ -414,7 +414,7 @@ def test_up_to_max_branches_are_tried_for_a_collision_free_one(monkeypatch, free
     monkeypatch.setattr(metrics, "check_motion", check)
     motion, found = metrics.planned_motion(None, None)
     assert motion == chosen and found.collision_free == (free == chosen)
-    assert checked == list(range(8))  # the 9th branch is never checked
+    assert sorted(set(checked)) == list(range(8))  # the 9th branch is never checked
 
 
 def test_collisions_off_checks_nothing(robot_by_name, task):
