@@ -68,11 +68,13 @@ MODULES: dict[str, list[str]] = {
     "motion/follow.py": ["test_follow*.py", "test_plan.py", "test_redundant*.py"],
     "motion/redundant.py": ["test_redundant*.py", "test_plan.py"],
     "motion/*.py": ["test_profiles.py", "test_drive.py", "test_cartesian.py", "test_plan.py"],
-    # evaluation: cycle time, metrics, ranking, payload
+    # evaluation: cycle time, time-optimal timing (TOPP-RA), metrics, ranking, payload
     "evaluation/cycle_time.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                                  "test_cycle_time*.py"],
     "evaluation/metrics.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_metrics*.py"],
+    "evaluation/time_optimal.py": ["test_time_optimal*.py", "test_topp*.py"],
+    "evaluation/_topp.py": ["test_time_optimal*.py", "test_topp*.py"],
     "evaluation/ranking.py": ["test_ranking.py", "test_evaluation_edges*.py"],
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_payload*.py"],
