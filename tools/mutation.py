@@ -47,7 +47,7 @@ from pathlib import Path
 MODULES: dict[str, list[str]] = {
     # serial arms: chain, hand kinematics, IK, Newton–Euler with the drive model
     "serial/chain.py": ["test_link_transforms.py", "test_random_dh.py", "test_urdf_chain.py",
-                        "test_physics_serial*.py", "test_drive_model*.py"],
+                        "test_physics_serial*.py", "test_drive_model*.py", "test_chain*.py"],
     "serial/dynamics.py": ["test_dynamics*.py", "test_random_dh.py", "test_crosscheck.py",
                            "test_evaluation.py", "test_physics_serial*.py",
                            "test_drive_model*.py"],
