@@ -200,6 +200,18 @@ def test_guesses_on_a_singularity_are_handled(ur5_problem):
     assert res.converged(1e-10).mean() > 0.9
 
 
+def test_targets_on_a_singularity_are_solved_from_guesses_near_them(ur5_problem):
+    """The wrist singularity (q5 = 0) as the solution, as a UR's home pose is: the last
+    steps approach it where J is singular to round-off and the damping (∝ the error) is
+    below the last bit of J Jᵀ; every target is still solved (and nothing raises)."""
+    robot, _, _ = ur5_problem
+    q = robot.random_configurations(200, seed=1)
+    q[:, 4] = 0.0
+    guesses = q + np.random.default_rng(0).normal(scale=0.01, size=q.shape)
+    res = ik.solve(robot.chain, robot.forward_kinematics(q), guesses)
+    assert res.converged(ik.TOLERANCE).all()
+
+
 def test_redundancy_is_pulled_toward_rest_along_the_self_motion(robot_by_name):
     """A redundant arm's solution keeps less of its offset from ``rest`` in the null space of J
     than the same solve pulled toward its own guesses; ``rest`` defaults to the guesses."""

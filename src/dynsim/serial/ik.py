@@ -151,9 +151,9 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         jt = np.swapaxes(jac, 1, 2)
         lam2 = (1e-3 * np.minimum(norms[keep], 1.0))[:, None, None] ** 2 + 1e-18
         if n >= 6:  # Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e: a 6×6 system, regular for redundant arms too
-            step = (jt @ np.linalg.solve(jac @ jt + lam2 * np.eye(6), e[..., None]))[..., 0]
+            step = (jt @ _solve_damped(jac @ jt + lam2 * np.eye(6), e[..., None]))[..., 0]
         else:  # fewer joints than task dimensions: least squares (Jᵀ J + λ² I) Δq = Jᵀ e
-            step = np.linalg.solve(jt @ jac + lam2 * eye, jt @ e[..., None])[..., 0]
+            step = _solve_damped(jt @ jac + lam2 * eye, jt @ e[..., None])[..., 0]
         if n > 6:  # pull toward rest in the null space; fade out as the error vanishes
             null = eye - pseudo_inverse(jac) @ jac
             gain = 0.1 * np.minimum(1.0, norms[keep] / 1e-3)[:, None]
@@ -163,6 +163,19 @@ def solve(chain: Chain, targets: np.ndarray, guesses: np.ndarray, *, rest: np.nd
         step = step * np.minimum(1.0, max_step / np.maximum(size, 1e-300))
         q[idx[keep]] = np.clip(q[idx[keep]] + step, lower, upper)
     return IKResult.of(q, pose_error(flange_pose(chain, joint_frames(chain, q)), targets), used)
+
+
+def _solve_damped(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The solution of a x = b for damped normal matrices a (..., k, k), b (..., k, 1).
+
+    Near a converged solution at a singularity the damping λ² is below the last bit of a's
+    diagonal, so a can be singular to round-off: those systems take the minimum-norm
+    least-squares solution (the undamped limit, no step along the lost direction).
+    """
+    try:
+        return np.linalg.solve(a, b)
+    except np.linalg.LinAlgError:  # exactly singular somewhere
+        return np.linalg.pinv(a) @ b
 
 
 # ---------------------------------------------------------------------------------------------
