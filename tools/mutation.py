@@ -54,7 +54,7 @@ MODULES: dict[str, list[str]] = {
     "serial/_tape.py": ["test_tape*.py", "test_dynamics.py", "test_random_dh.py",
                         "test_crosscheck.py", "test_physics_serial*.py"],
     "serial/kinematics.py": ["test_link_transforms.py", "test_random_dh.py", "test_ik.py",
-                             "test_physics_serial*.py"],
+                             "test_physics_serial*.py", "test_kinematics*.py"],
     # inverse kinematics: the numerical solver and reach bound, the closed forms, DH tables
     "serial/ik.py": ["test_ik*.py", "test_closed_form*.py", "test_follow*.py"],
     "serial/closed_form.py": ["test_closed_form*.py", "test_ik*.py", "test_follow*.py"],
