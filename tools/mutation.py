@@ -63,7 +63,7 @@ MODULES: dict[str, list[str]] = {
     "motion/profiles.py": ["test_profiles.py"],
     "motion/drive.py": ["test_drive.py"],
     "motion/cartesian.py": ["test_cartesian*.py"],
-    "motion/plan.py": ["test_plan.py"],
+    "motion/plan.py": ["test_plan*.py"],
     "motion/summary.py": ["test_cli_motion.py"],
     "motion/follow.py": ["test_follow*.py", "test_plan.py", "test_redundant*.py"],
     "motion/redundant.py": ["test_redundant*.py", "test_plan.py"],
