@@ -8,6 +8,8 @@ drive torque, a joint with one exactly the power its motor needs.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import yaml
@@ -62,3 +64,52 @@ def test_only_the_geared_joint_takes_drive_torque_and_exactly_its_motor_s_power(
     power = motor_power(raw_motor_data(geared), qd, qdd)
     np.testing.assert_allclose(drive * qd, power, rtol=1e-9, atol=1e-12)
     assert np.abs(drive[:, 0]).min() > 0
+
+
+def _body(mass, com):
+    return (f'<inertial><origin xyz="{com}"/><mass value="{mass}"/><inertia ixx="0.02" '
+            'iyy="0.03" izz="0.025" ixy="0.001" ixz="-0.002" iyz="0.0015"/></inertial>')
+
+
+#: Joint axes a DH table never gives: −z, an oblique revolute axis, an oblique slide.
+URDF = f"""<robot name="oblique"><link name="base"/>
+<joint name="down" type="revolute"><parent link="base"/><child link="l1"/>
+  <origin xyz="0 0 0.1"/><axis xyz="0 0 -1"/>
+  <limit lower="-3" upper="3" effort="50" velocity="3"/></joint>
+<link name="l1">{_body(2.0, "0.05 0.01 0.1")}</link>
+<joint name="tilted" type="revolute"><parent link="l1"/><child link="l2"/>
+  <origin xyz="0 0.05 0.2" rpy="0.3 0 0"/><axis xyz="0 0.6 0.8"/>
+  <limit lower="-3" upper="3" effort="50" velocity="3"/></joint>
+<link name="l2">{_body(1.5, "0.1 0 0.02")}</link>
+<joint name="slide" type="prismatic"><parent link="l2"/><child link="l3"/>
+  <origin xyz="0.2 0 0"/><axis xyz="0.6 0 -0.8"/>
+  <limit lower="-0.2" upper="0.2" effort="100" velocity="0.5"/></joint>
+<link name="l3">{_body(0.8, "0 0.02 0.05")}</link></robot>"""
+
+
+def test_oblique_and_reversed_axes_agree_with_pinocchio(tmp_path):
+    """The hand Newton–Euler re-expresses each joint about its own z axis
+    (:func:`~dynsim.serial.chain.z_aligned`); for −z and oblique axes too its torques are
+    Pinocchio's."""
+    path = tmp_path / "oblique.urdf"
+    path.write_text(URDF, encoding="utf-8")
+    robot = dynsim.load_robot(path)
+    rng = np.random.default_rng(5)
+    q = robot.random_configurations(6, seed=6)
+    qd, qdd = rng.uniform(-2.0, 2.0, q.shape), rng.uniform(-4.0, 4.0, q.shape)
+    np.testing.assert_allclose(robot.forward_kinematics(q),
+                               robot.forward_kinematics(q, backend="pinocchio"), atol=1e-12)
+    hand, pin = (robot.inverse_dynamics(q, qd, qdd, backend=b) for b in ("hand", "pinocchio"))
+    np.testing.assert_allclose(hand, pin, rtol=1e-9, atol=1e-9)
+    assert np.abs(pin).min() > 1e-3
+
+
+def test_a_chain_is_read_only_and_leaves_the_caller_s_arrays_alone(geared):
+    chain = geared.chain
+    for name in ("origins", "axes", "masses", "effort_limits", "armature", "coulomb"):
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(chain, name)[0] = 0.0
+    masses = np.array([1.0, 2.0])
+    copy = dataclasses.replace(chain, masses=masses)
+    masses[0] = 5.0  # the caller's array: still writable, and not the chain's
+    assert copy.masses.tolist() == [1.0, 2.0]
