@@ -1,9 +1,10 @@
-"""The chain an arm spec builds: its name, joints and limits in SI units as the file gives
-them, and the drive terms of the joints that have a motor (and of those alone).
+"""The chain an arm spec or a URDF builds: its name, joints and limits in SI units as the
+file gives them, the drive terms of the joints that have a motor (and of those alone), joint
+axes a DH table never gives, and read-only arrays.
 
-The oracles are the spec file itself (read with ``yaml.safe_load``, converted by hand) and
-the gearbox power balance of tests/test_drive_model.py: a joint without a motor takes no
-drive torque, a joint with one exactly the power its motor needs.
+The oracles are the spec file itself (read with ``yaml.safe_load``, converted by hand), the
+gearbox power balance of tests/test_drive_model.py (a joint without a motor takes no drive
+torque, a joint with one exactly the power its motor needs) and Pinocchio.
 """
 
 from __future__ import annotations
