@@ -13,7 +13,7 @@ import pytest
 from _mechanics import derivative, sine_trajectory
 
 from dynsim.errors import ShapeError
-from dynsim.serial.kinematics import arm_state, manipulability
+from dynsim.serial.kinematics import arm_state, forward_kinematics, manipulability
 
 
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "ur5", "panda"])
@@ -56,6 +56,8 @@ def test_manipulability_is_the_product_of_the_scaled_singular_values(n):
     assert manipulability(jac[0], 0.8) == pytest.approx(expected[0], rel=1e-12)
     unscaled = np.prod(np.linalg.svd(jac, compute_uv=False), axis=-1)
     np.testing.assert_allclose(manipulability(jac), unscaled, rtol=1e-12)
+    # a Jacobian written out by hand, in integers
+    assert manipulability(2 * np.eye(6, dtype=int), 2.0) == pytest.approx(8.0, rel=1e-15)
 
 
 def test_a_singular_jacobian_measures_zero_not_nan():
@@ -73,4 +75,4 @@ def test_a_singular_jacobian_measures_zero_not_nan():
 ])
 def test_a_bad_joint_vector_is_refused_in_one_line(robot_by_name, q, message):
     with pytest.raises(ShapeError, match=message):
-        robot_by_name("ur5").forward_kinematics(q)
+        forward_kinematics(robot_by_name("ur5").chain, q)
