@@ -139,3 +139,14 @@ def test_joint_rates_of_a_redundant_arm_without_pull_are_the_minimum_norm_rates(
     np.testing.assert_allclose(np.einsum("tij,tj->ti", state.jacobian, pulled), twist,
                                atol=1e-10)
     assert np.abs(pulled - free).max() > 1e-3  # the pull acts
+
+
+def test_an_isotropic_gantry_is_perfectly_conditioned_at_any_reach():
+    """Three orthogonal slides (no angular rows): inverse condition number 1 whatever the
+    reach the linear rows are divided by."""
+    from dynsim.motion.plan import _conditioning
+
+    jac = np.zeros((2, 6, 3))
+    jac[:, :3, :] = np.eye(3)
+    for length in (0.5, 2.0):
+        np.testing.assert_allclose(_conditioning(jac, length), 1.0, rtol=1e-15)
