@@ -7,6 +7,8 @@ the singular values of the reach-scaled Jacobian, and minimum-norm least squares
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -150,3 +152,41 @@ def test_an_isotropic_gantry_is_perfectly_conditioned_at_any_reach():
     jac[:, :3, :] = np.eye(3)
     for length in (0.5, 2.0):
         np.testing.assert_allclose(_conditioning(jac, length), 1.0, rtol=1e-15)
+
+
+def test_a_redundant_arm_s_path_derivatives_are_zero_at_rest_too(robot_by_name, task):
+    """The null-space pull acts per unit of r, and r does not move in a dwell."""
+    m = dynsim.plan(robot_by_name("panda"), task)
+    rest = m.segment == -1
+    assert rest.sum() > 10 and np.abs(m.q[rest] - m.q[0]).max() > 1e-3  # away from the start
+    assert np.all(m.dq_dr[rest] == 0) and np.all(m.d2q_dr2[rest] == 0)
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_the_motion_starts_on_the_branch_nearest_the_seed(robot_by_name, task, name):
+    robot = robot_by_name(name)
+    first = dynsim.plan(robot, task)
+    start = dynsim.cartesian_path(task).in_frame(task.base_for(name)).poses[0]
+    others = [q for q in robot.ik_solutions(start, seed=first.q[0])[1:]
+              if np.abs(q - first.q[0]).max() > 0.5]
+    assert others
+    for seed in others[:2]:
+        try:
+            m = dynsim.plan(robot, task, seed=seed)
+        except dynsim.DynsimError:  # that branch leaves the limits along the path
+            continue
+        assert np.abs(m.q[0] - seed).max() < np.abs(m.q[0] - first.q[0]).max()
+        break
+    else:
+        pytest.fail("no other branch carries through")
+
+
+def test_gravity_and_the_payload_are_the_given_ones(robot_by_name, task):
+    ur5 = robot_by_name("ur5")
+    light = replace(task, payload_mass=0.5, payload_inertia=np.diag([1e-3, 2e-3, 3e-3]))
+    m = dynsim.plan(ur5, light, gravity=(0.0, 0.0, -3.7))  # on Mars
+    np.testing.assert_allclose(m.base[:3, :3] @ m.gravity, [0.0, 0.0, -3.7], atol=1e-12)
+    assert m.payload.mass == 0.5
+    np.testing.assert_array_equal(m.payload.com, light.payload_com)
+    np.testing.assert_array_equal(m.payload.inertia, light.payload_inertia)
+    assert dynsim.plan(ur5, replace(task, payload_mass=0.0)).payload is None
