@@ -24,10 +24,11 @@ def task():
 
 @pytest.fixture(scope="module")
 def repeated(robot_by_name, task):
-    """The UR5 over waypoints 0, 1, 1 (segment 1 does not move), dwelling 0.1 s at 1."""
+    """The UR5 over waypoints 0, 1, 1, 2 (segment 1 does not move), dwelling 0.1 s at 1."""
     ur5 = robot_by_name("ur5")
     w = task.waypoints
-    job = replace(task, waypoints=np.stack([w[0], w[1], w[1]]), dwell=np.array([0.0, 0.1, 0.0]))
+    job = replace(task, waypoints=np.stack([w[0], w[1], w[1], w[2]]),
+                  dwell=np.array([0.0, 0.1, 0.0, 0.0]))
     motion = dynsim.plan(ur5, job)
     return motion, time_optimal(ur5, motion, motor=True)
 
@@ -44,11 +45,52 @@ def test_a_task_that_does_not_move_takes_no_time(robot_by_name, task):
 def test_a_segment_between_equal_waypoints_takes_no_time(repeated):
     planned, best = repeated
     spans = best.motion.segment_times
-    assert spans.shape == (2, 2) and spans[1, 0] == spans[1, 1] == spans[0, 1] > 0
+    assert spans.shape == (3, 2) and spans[1, 0] == spans[1, 1] == spans[0, 1] > 0
+    assert spans[2, 0] == pytest.approx(spans[0, 1] + 0.1, abs=1e-12)  # after the dwell
     assert best.moving_time_s == pytest.approx(np.sum(spans[:, 1] - spans[:, 0]), rel=1e-12)
     assert best.cycle_time_s - best.moving_time_s == pytest.approx(0.1, abs=1e-12)
     assert best.motion.t[0] == 0.0 and np.all(np.diff(best.motion.t) >= 0)
     assert best.cycle_time_s < planned.duration
+
+
+def _planned_q(planned, k, r):
+    """q of the planned motion on segment k at r (r = 0 of a later segment: the sample
+    before it, where the arm rests)."""
+    on = np.flatnonzero(planned.segment == k)
+    at = on[np.abs(planned.r[on] - r) < 1e-12]
+    return planned.q[at[0]] if len(at) else planned.q[on[0] - 1]
+
+
+def test_the_retimed_samples_are_the_planned_path_with_its_output_series(repeated):
+    """Gridpoint 0 and N once, every other one twice (arriving, leaving), each at the
+    planned q of its r; every planned output sample once among the retimed ones."""
+    planned, best = repeated
+    fast = best.motion
+    for k in (0, 2):
+        on = fast.segment == k
+        r, counts = np.unique(np.round(fast.r[on], 12), return_counts=True)
+        assert r[0] == 0.0 and r[-1] == 1.0 and counts[0] == counts[-1] == 1
+        assert np.all(counts[1:-1] == 2) and len(r) > 50
+        for j in np.flatnonzero(on):
+            np.testing.assert_array_equal(fast.q[j], _planned_q(planned, k, fast.r[j]))
+    for m in (planned, fast):
+        assert m.output.dtype == bool
+    keys = [sorted(zip(m.segment[m.output], np.round(m.r[m.output], 12), strict=True))
+            for m in (planned, fast)]
+    assert keys[0] == keys[1] and planned.output.sum() == fast.output.sum()
+
+
+def test_both_sides_of_an_interval_carry_its_acceleration(repeated):
+    """r̈ is constant on an interval: its leaving and arriving samples hold the same r̈,
+    the one that takes ṙ from one to the other."""
+    _, best = repeated
+    fast = best.motion
+    dt = np.diff(fast.t)
+    pair = (fast.segment[1:] == fast.segment[:-1]) & (fast.segment[1:] >= 0) & (dt > 0)
+    assert pair.sum() > 100
+    np.testing.assert_array_equal(fast.rdd[1:][pair], fast.rdd[:-1][pair])
+    np.testing.assert_allclose(fast.rd[1:][pair] - fast.rd[:-1][pair], fast.rdd[1:][pair]
+                               * dt[pair], rtol=0, atol=1e-9)
 
 
 def test_within_limits_is_inclusive_to_its_relative_tolerance(repeated):
