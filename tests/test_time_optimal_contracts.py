@@ -39,6 +39,7 @@ def test_a_task_that_does_not_move_takes_no_time(robot_by_name, task):
     best = time_optimal(ur5, dynsim.plan(ur5, still), motor=True)
     assert (best.cycle_time_s, best.moving_time_s, best.binding) == (0.0, 0.0, None)
     assert best.motion.t.tolist() == [0.0] and best.within_limits()
+    assert best.motion.time_scale == 1.0 and 0.0 <= best.active_share <= 1.0
     np.testing.assert_array_equal(best.motion.segment_times, np.zeros((2, 2)))
 
 
@@ -61,11 +62,13 @@ def _planned_q(planned, k, r):
     return planned.q[at[0]] if len(at) else planned.q[on[0] - 1]
 
 
-def test_the_retimed_samples_are_the_planned_path_with_its_output_series(repeated):
+def test_the_retimed_samples_are_the_planned_path_with_its_output_series(robot_by_name,
+                                                                          repeated):
     """Gridpoint 0 and N once, every other one twice (arriving, leaving), each at the
     planned q of its r; every planned output sample once among the retimed ones."""
     planned, best = repeated
     fast = best.motion
+    ur5_fk = robot_by_name("ur5").forward_kinematics
     for k in (0, 2):
         on = fast.segment == k
         r, counts = np.unique(np.round(fast.r[on], 12), return_counts=True)
@@ -73,6 +76,14 @@ def test_the_retimed_samples_are_the_planned_path_with_its_output_series(repeate
         assert np.all(counts[1:-1] == 2) and len(r) > 50
         for j in np.flatnonzero(on):
             np.testing.assert_array_equal(fast.q[j], _planned_q(planned, k, fast.r[j]))
+    # the chain rule in r on the retimed clock, and every per-sample series re-indexed
+    moving = fast.segment >= 0
+    np.testing.assert_allclose(fast.qdd[moving], (fast.dq_dr * fast.rdd[:, None] + fast.d2q_dr2
+                                                  * (fast.rd**2)[:, None])[moving], atol=1e-12)
+    for name in ("poses", "conditioning", "manipulability", "ik_error", "output"):
+        assert len(getattr(fast, name)) == len(fast.t), name
+    np.testing.assert_allclose(fast.poses, ur5_fk(fast.q), atol=1e-10)
+    assert fast.time_scale == pytest.approx(best.moving_time_s / planned.moving_time, rel=1e-12)
     for m in (planned, fast):
         assert m.output.dtype == bool
     keys = [sorted(zip(m.segment[m.output], np.round(m.r[m.output], 12), strict=True))
@@ -99,3 +110,19 @@ def test_within_limits_is_inclusive_to_its_relative_tolerance(repeated):
     assert not replace(best, max_limit_ratio=1.0 + 2e-6).within_limits()
     assert replace(best, max_limit_ratio=1.05).within_limits(tol=0.05)
     assert not replace(best, max_limit_ratio=1.06).within_limits(tol=0.05)
+
+
+def test_a_motion_is_timed_as_its_moves_one_by_one(robot_by_name, task, repeated):
+    """Each move runs from rest to rest, so it is retimed on its own: the moving time is the
+    sum of the moves' and the share of it with a limit active their time-weighted mean."""
+    ur5 = robot_by_name("ur5")
+    _, both = repeated
+    w = task.waypoints
+    alone = [time_optimal(ur5, dynsim.plan(ur5, replace(task, waypoints=np.stack(pair),
+                                                        dwell=np.zeros(2))), motor=True)
+             for pair in ((w[0], w[1]), (w[1], w[2]))]
+    times = np.array([a.moving_time_s for a in alone])
+    shares = np.array([a.active_share for a in alone])
+    assert both.moving_time_s == pytest.approx(times.sum(), rel=1e-9)
+    assert both.active_share == pytest.approx(shares @ times / times.sum(), rel=1e-9)
+    assert 0.5 < both.active_share <= 1.0
