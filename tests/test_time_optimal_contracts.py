@@ -126,3 +126,25 @@ def test_a_motion_is_timed_as_its_moves_one_by_one(robot_by_name, task, repeated
     assert both.moving_time_s == pytest.approx(times.sum(), rel=1e-9)
     assert both.active_share == pytest.approx(shares @ times / times.sum(), rel=1e-9)
     assert 0.5 < both.active_share <= 1.0
+
+
+@pytest.mark.parametrize("name", ["ur5", "ur10"])
+def test_the_binding_limit_is_the_one_active_the_longest(robot_by_name, task, name):
+    """Pinocchio's torques and the speeds at the retimed samples: over each interval, the
+    worst limit at its two ends, if within ACTIVE_TOL of it, is active; the binding limit
+    is the one active over the most time, by a clear margin on these paths."""
+    robot = robot_by_name(name)
+    fast = time_optimal(robot, dynsim.plan(robot, task), motor=True)
+    m = fast.motion
+    tau = robot.inverse_dynamics(m.q, m.qd, m.qdd, backend="pinocchio", gravity=m.gravity,
+                                 payload=m.payload, motor=robot.has_drive_model)
+    ratio = np.hstack([np.abs(tau) / robot.effort_limits, np.abs(m.qd) / robot.velocity_limits])
+    labels = [f"{j} {kind}" for kind in ("torque", "speed") for j in robot.joint_names]
+    dt = np.diff(m.t)
+    interval = (m.segment[1:] == m.segment[:-1]) & (m.segment[1:] >= 0) & (dt > 0)
+    worst = np.maximum(ratio[1:], ratio[:-1])
+    label = np.argmax(worst, axis=1)
+    active = interval & (worst.max(axis=1) >= 1 - 1e-3)
+    time = np.bincount(label[active], weights=dt[active], minlength=len(labels))
+    first, second = np.sort(time)[::-1][:2]
+    assert labels[int(np.argmax(time))] == fast.binding and first > 1.2 * second
