@@ -47,14 +47,14 @@ from pathlib import Path
 MODULES: dict[str, list[str]] = {
     # serial arms: chain, hand kinematics, IK, Newton–Euler with the drive model
     "serial/chain.py": ["test_link_transforms.py", "test_random_dh.py", "test_urdf_chain.py",
-                        "test_physics_serial*.py", "test_drive_model*.py"],
+                        "test_physics_serial*.py", "test_drive_model*.py", "test_chain*.py"],
     "serial/dynamics.py": ["test_dynamics*.py", "test_random_dh.py", "test_crosscheck.py",
                            "test_evaluation.py", "test_physics_serial*.py",
                            "test_drive_model*.py"],
     "serial/_tape.py": ["test_tape*.py", "test_dynamics.py", "test_random_dh.py",
                         "test_crosscheck.py", "test_physics_serial*.py"],
     "serial/kinematics.py": ["test_link_transforms.py", "test_random_dh.py", "test_ik.py",
-                             "test_physics_serial*.py"],
+                             "test_physics_serial*.py", "test_kinematics*.py"],
     # inverse kinematics: the numerical solver and reach bound, the closed forms, DH tables
     "serial/ik.py": ["test_ik*.py", "test_closed_form*.py", "test_follow*.py"],
     "serial/closed_form.py": ["test_closed_form*.py", "test_ik*.py", "test_follow*.py"],
@@ -63,16 +63,18 @@ MODULES: dict[str, list[str]] = {
     "motion/profiles.py": ["test_profiles.py"],
     "motion/drive.py": ["test_drive.py"],
     "motion/cartesian.py": ["test_cartesian*.py"],
-    "motion/plan.py": ["test_plan.py"],
+    "motion/plan.py": ["test_plan*.py"],
     "motion/summary.py": ["test_cli_motion.py"],
     "motion/follow.py": ["test_follow*.py", "test_plan.py", "test_redundant*.py"],
     "motion/redundant.py": ["test_redundant*.py", "test_plan.py"],
     "motion/*.py": ["test_profiles.py", "test_drive.py", "test_cartesian.py", "test_plan.py"],
-    # evaluation: cycle time, metrics, ranking, payload
+    # evaluation: cycle time, time-optimal timing (TOPP-RA), metrics, ranking, payload
     "evaluation/cycle_time.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                                  "test_cycle_time*.py"],
     "evaluation/metrics.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_metrics*.py"],
+    "evaluation/time_optimal.py": ["test_time_optimal*.py", "test_topp*.py"],
+    "evaluation/_topp.py": ["test_time_optimal*.py", "test_topp*.py"],
     "evaluation/ranking.py": ["test_ranking.py", "test_evaluation_edges*.py"],
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_payload*.py"],
