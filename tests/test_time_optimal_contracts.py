@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import dynsim
+from dynsim.errors import ShapeError
 from dynsim.evaluation.time_optimal import time_optimal
 
 
@@ -40,6 +41,9 @@ def test_a_task_that_does_not_move_takes_no_time(robot_by_name, task):
     assert (best.cycle_time_s, best.moving_time_s, best.binding) == (0.0, 0.0, None)
     assert best.motion.t.tolist() == [0.0] and best.within_limits()
     assert best.motion.time_scale == 1.0 and 0.0 <= best.active_share <= 1.0
+    assert best.limit_ratio == {"hand": 0.0, "pinocchio": 0.0}  # nothing checked
+    assert (best.friction_iterations, best.tightenings) == (0, 0)
+    assert best.torques.shape == (1, ur5.dof)
     np.testing.assert_array_equal(best.motion.segment_times, np.zeros((2, 2)))
 
 
@@ -148,3 +152,45 @@ def test_the_binding_limit_is_the_one_active_the_longest(robot_by_name, task, na
     time = np.bincount(label[active], weights=dt[active], minlength=len(labels))
     first, second = np.sort(time)[::-1][:2]
     assert labels[int(np.argmax(time))] == fast.binding and first > 1.2 * second
+
+
+@pytest.mark.parametrize(("torque", "speed", "kind"), [(1.0, 100.0, "torque"),
+                                                       (100.0, 1.0, "speed")])
+def test_the_backends_agree_on_the_worst_limit_whichever_kind_binds(robot_by_name, repeated,
+                                                                    torque, speed, kind):
+    """Speed limits out of reach leave the torques to bind, and the other way round; either
+    way both backends find the worst limit at its (margin-scaled) value, and the torques
+    reported are the hand path's of the retimed motion."""
+    ur5 = robot_by_name("ur5")
+    planned, _ = repeated
+    robot = ur5.with_limits(effort_limits=torque * ur5.effort_limits,
+                            velocity_limits=speed * ur5.velocity_limits)
+    best = time_optimal(robot, planned, motor=True, limit_margin=0.9)
+    assert best.binding.endswith(f" {kind}") and best.limit_margin == 0.9
+    hand, pin = best.limit_ratio["hand"], best.limit_ratio["pinocchio"]
+    assert hand == pytest.approx(pin, abs=1e-8) and 0.99 < hand <= 1.0 + 1e-9
+    assert best.max_limit_ratio == max(hand, pin)
+    m = best.motion
+    np.testing.assert_allclose(best.torques, robot.inverse_dynamics(
+        m.q, m.qd, m.qdd, gravity=m.gravity, payload=m.payload, motor=True), rtol=1e-12,
+        atol=1e-9)
+    assert isinstance(best.tightenings, int) and best.tightenings >= 0
+
+
+def test_limits_that_are_not_finite_and_positive_are_named_in_one_line(robot_by_name,
+                                                                       repeated):
+    ur5 = robot_by_name("ur5")
+    planned, _ = repeated
+    names = ur5.joint_names
+    effort = ur5.effort_limits.copy()
+    effort[[0, 2]] = np.inf
+    with pytest.raises(ShapeError) as err:
+        time_optimal(ur5.with_limits(effort_limits=effort), planned, motor=True)
+    assert str(err.value) == (f"ur5: the time-optimal timing needs a finite positive effort "
+                              f"limit for every joint; none for {names[0]}, {names[2]}")
+    speed = ur5.velocity_limits.copy()
+    speed[4] = 0.0
+    with pytest.raises(ShapeError) as err:
+        time_optimal(ur5.with_limits(velocity_limits=speed), planned, motor=True)
+    assert str(err.value).endswith(f"finite positive velocity limit for every joint; none "
+                                   f"for {names[4]}")
