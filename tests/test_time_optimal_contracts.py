@@ -194,3 +194,28 @@ def test_limits_that_are_not_finite_and_positive_are_named_in_one_line(robot_by_
         time_optimal(ur5.with_limits(velocity_limits=speed), planned, motor=True)
     assert str(err.value).endswith(f"finite positive velocity limit for every joint; none "
                                    f"for {names[4]}")
+
+
+def test_the_pinocchio_check_sees_a_hand_model_that_is_wrong(robot_by_name, repeated):
+    """A hand model 2 % heavier than the URDF: the timing holds the heavier model's limits
+    (hand ratio 1), and the Pinocchio check, on the URDF, finds the lighter robot's torques
+    below them: its ratio, and PathDynamics' Pinocchio ratios, are those of the true model."""
+    from dynsim.evaluation import _topp
+    from dynsim.serial.robot import Robot
+
+    ur5 = robot_by_name("ur5")
+    planned, _ = repeated
+    heavier = Robot(replace(ur5.chain, masses=ur5.chain.masses * 1.02), ur5.urdf_path,
+                    ur5.tool_frame, tool=ur5.tool, reach_m=ur5.reach_m)
+    slow = ur5.with_limits(velocity_limits=100 * ur5.velocity_limits)  # torques bind
+    heavy = heavier.with_limits(velocity_limits=100 * ur5.velocity_limits)
+    best = time_optimal(heavy, planned, motor=False)
+    assert best.limit_ratio["hand"] == pytest.approx(1.0, abs=1e-6)
+    assert best.limit_ratio["pinocchio"] < 1.0 - 1e-3
+    grid = _topp.path_grids(planned)[0]
+    dyn = _topp.PathDynamics(heavy, planned, False, 1.0)
+    solved = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    checked = dyn.ratios(grid, solved.x, solved.u, "pinocchio")
+    true = _topp.PathDynamics(slow, planned, False, 1.0).ratios(grid, solved.x, solved.u)
+    for a, b in zip(checked, true, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
