@@ -219,3 +219,28 @@ def test_the_pinocchio_check_sees_a_hand_model_that_is_wrong(robot_by_name, repe
     true = _topp.PathDynamics(slow, planned, False, 1.0).ratios(grid, solved.x, solved.u)
     for a, b in zip(checked, true, strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+
+
+def test_the_interval_midpoints_are_the_path_s_own(robot_by_name, task):
+    """The quintic Hermite midpoints of PathGrid.points against the path itself: a plan with
+    half the period has samples on the r midpoints of the coarse grid wherever r is linear
+    in t (the cruise), solved by IK there; q, q′ and q″ agree to the interpolation's error
+    (O(h⁶), O(h⁵), O(h⁴) in the interval h ≈ 5e-3 of r)."""
+    from dynsim.evaluation import _topp
+
+    ur5 = robot_by_name("ur5")
+    coarse = dynsim.plan(ur5, task)
+    fine = dynsim.plan(ur5, replace(task, sample_period=task.sample_period / 2))
+    hits = 0
+    for grid in _topp.path_grids(coarse):
+        q, dq, d2q = (x[len(grid.r):] for x in grid.points())  # the midpoints
+        mid = 0.5 * (grid.r[:-1] + grid.r[1:])
+        sel = np.flatnonzero(fine.segment == grid.segment)
+        at = np.clip(np.searchsorted(fine.r[sel], mid), 0, len(sel) - 1)
+        hit = np.abs(fine.r[sel][at] - mid) < 1e-12
+        s = sel[at[hit]]
+        np.testing.assert_allclose(q[hit], fine.q[s], rtol=0, atol=1e-11)
+        np.testing.assert_allclose(dq[hit], fine.dq_dr[s], rtol=0, atol=1e-8)
+        np.testing.assert_allclose(d2q[hit], fine.d2q_dr2[s], rtol=0, atol=1e-5)
+        hits += hit.sum()
+    assert hits > 200
