@@ -244,3 +244,24 @@ def test_the_interval_midpoints_are_the_path_s_own(robot_by_name, task):
         np.testing.assert_allclose(d2q[hit], fine.d2q_dr2[s], rtol=0, atol=1e-5)
         hits += hit.sum()
     assert hits > 200
+
+
+def test_gridpoints_inside_a_merged_stage_get_x_on_its_line(robot_by_name):
+    """A quintic start's short intervals are solved as part of the next (one r̈ across the
+    stage), so x = ṙ² at the gridpoints inside a stage lies on the line in r between the
+    stage's ends, and every interval of the stage has the same u."""
+    from dynsim.evaluation import _topp
+
+    robot, task = robot_by_name("xarm7"), dynsim.load_task("bench_top")
+    motion = dynsim.plan(robot, task, base=task.base_for("xarm7"))
+    dyn = _topp.PathDynamics(robot, motion, robot.has_drive_model, 1.0)
+    grid = _topp.path_grids(motion)[0]
+    solved = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    kept = _topp.stages(grid.r)
+    merged = np.flatnonzero(np.diff(kept) > 1)
+    assert len(merged) >= 1
+    for s in merged:
+        lo, hi = kept[s], kept[s + 1]
+        line = np.interp(grid.r[lo:hi + 1], grid.r[[lo, hi]], solved.x[[lo, hi]])
+        np.testing.assert_allclose(solved.x[lo:hi + 1], line, rtol=1e-9, atol=1e-12)
+        assert np.all(solved.u[lo:hi] == solved.u[lo])
