@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import dynsim
+from dynsim.errors import ShapeError
 from dynsim.evaluation.time_optimal import time_optimal
 
 
@@ -40,6 +41,9 @@ def test_a_task_that_does_not_move_takes_no_time(robot_by_name, task):
     assert (best.cycle_time_s, best.moving_time_s, best.binding) == (0.0, 0.0, None)
     assert best.motion.t.tolist() == [0.0] and best.within_limits()
     assert best.motion.time_scale == 1.0 and 0.0 <= best.active_share <= 1.0
+    assert best.limit_ratio == {"hand": 0.0, "pinocchio": 0.0}  # nothing checked
+    assert (best.friction_iterations, best.tightenings) == (0, 0)
+    assert best.torques.shape == (1, ur5.dof)
     np.testing.assert_array_equal(best.motion.segment_times, np.zeros((2, 2)))
 
 
@@ -148,3 +152,116 @@ def test_the_binding_limit_is_the_one_active_the_longest(robot_by_name, task, na
     time = np.bincount(label[active], weights=dt[active], minlength=len(labels))
     first, second = np.sort(time)[::-1][:2]
     assert labels[int(np.argmax(time))] == fast.binding and first > 1.2 * second
+
+
+@pytest.mark.parametrize(("torque", "speed", "kind"), [(1.0, 100.0, "torque"),
+                                                       (100.0, 1.0, "speed")])
+def test_the_backends_agree_on_the_worst_limit_whichever_kind_binds(robot_by_name, repeated,
+                                                                    torque, speed, kind):
+    """Speed limits out of reach leave the torques to bind, and the other way round; either
+    way both backends find the worst limit at its (margin-scaled) value, and the torques
+    reported are the hand path's of the retimed motion."""
+    ur5 = robot_by_name("ur5")
+    planned, _ = repeated
+    robot = ur5.with_limits(effort_limits=torque * ur5.effort_limits,
+                            velocity_limits=speed * ur5.velocity_limits)
+    best = time_optimal(robot, planned, motor=True, limit_margin=0.9)
+    assert best.binding.endswith(f" {kind}") and best.limit_margin == 0.9
+    hand, pin = best.limit_ratio["hand"], best.limit_ratio["pinocchio"]
+    assert hand == pytest.approx(pin, abs=1e-8) and 0.99 < hand <= 1.0 + 1e-9
+    assert best.max_limit_ratio == max(hand, pin)
+    m = best.motion
+    np.testing.assert_allclose(best.torques, robot.inverse_dynamics(
+        m.q, m.qd, m.qdd, gravity=m.gravity, payload=m.payload, motor=True), rtol=1e-12,
+        atol=1e-9)
+    assert isinstance(best.tightenings, int) and best.tightenings >= 0
+
+
+def test_limits_that_are_not_finite_and_positive_are_named_in_one_line(robot_by_name,
+                                                                       repeated):
+    ur5 = robot_by_name("ur5")
+    planned, _ = repeated
+    names = ur5.joint_names
+    effort = ur5.effort_limits.copy()
+    effort[[0, 2]] = np.inf
+    with pytest.raises(ShapeError) as err:
+        time_optimal(ur5.with_limits(effort_limits=effort), planned, motor=True)
+    assert str(err.value) == (f"ur5: the time-optimal timing needs a finite positive effort "
+                              f"limit for every joint; none for {names[0]}, {names[2]}")
+    speed = ur5.velocity_limits.copy()
+    speed[4] = 0.0
+    with pytest.raises(ShapeError) as err:
+        time_optimal(ur5.with_limits(velocity_limits=speed), planned, motor=True)
+    assert str(err.value).endswith(f"finite positive velocity limit for every joint; none "
+                                   f"for {names[4]}")
+
+
+def test_the_pinocchio_check_sees_a_hand_model_that_is_wrong(robot_by_name, repeated):
+    """A hand model 2 % heavier than the URDF: the timing holds the heavier model's limits
+    (hand ratio 1), and the Pinocchio check, on the URDF, finds the lighter robot's torques
+    below them: its ratio, and PathDynamics' Pinocchio ratios, are those of the true model."""
+    from dynsim.evaluation import _topp
+    from dynsim.serial.robot import Robot
+
+    ur5 = robot_by_name("ur5")
+    planned, _ = repeated
+    heavier = Robot(replace(ur5.chain, masses=ur5.chain.masses * 1.02), ur5.urdf_path,
+                    ur5.tool_frame, tool=ur5.tool, reach_m=ur5.reach_m)
+    slow = ur5.with_limits(velocity_limits=100 * ur5.velocity_limits)  # torques bind
+    heavy = heavier.with_limits(velocity_limits=100 * ur5.velocity_limits)
+    best = time_optimal(heavy, planned, motor=False)
+    assert best.limit_ratio["hand"] == pytest.approx(1.0, abs=1e-6)
+    assert best.limit_ratio["pinocchio"] < 1.0 - 1e-3
+    grid = _topp.path_grids(planned)[0]
+    dyn = _topp.PathDynamics(heavy, planned, False, 1.0)
+    solved = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    checked = dyn.ratios(grid, solved.x, solved.u, "pinocchio")
+    true = _topp.PathDynamics(slow, planned, False, 1.0).ratios(grid, solved.x, solved.u)
+    for a, b in zip(checked, true, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+
+
+def test_the_interval_midpoints_are_the_path_s_own(robot_by_name, task):
+    """The quintic Hermite midpoints of PathGrid.points against the path itself: a plan with
+    half the period has samples on the r midpoints of the coarse grid wherever r is linear
+    in t (the cruise), solved by IK there; q, q′ and q″ agree to the interpolation's error
+    (O(h⁶), O(h⁵), O(h⁴) in the interval h ≈ 5e-3 of r)."""
+    from dynsim.evaluation import _topp
+
+    ur5 = robot_by_name("ur5")
+    coarse = dynsim.plan(ur5, task)
+    fine = dynsim.plan(ur5, replace(task, sample_period=task.sample_period / 2))
+    hits = 0
+    for grid in _topp.path_grids(coarse):
+        q, dq, d2q = (x[len(grid.r):] for x in grid.points())  # the midpoints
+        mid = 0.5 * (grid.r[:-1] + grid.r[1:])
+        sel = np.flatnonzero(fine.segment == grid.segment)
+        at = np.clip(np.searchsorted(fine.r[sel], mid), 0, len(sel) - 1)
+        hit = np.abs(fine.r[sel][at] - mid) < 1e-12
+        s = sel[at[hit]]
+        np.testing.assert_allclose(q[hit], fine.q[s], rtol=0, atol=1e-11)
+        np.testing.assert_allclose(dq[hit], fine.dq_dr[s], rtol=0, atol=1e-8)
+        np.testing.assert_allclose(d2q[hit], fine.d2q_dr2[s], rtol=0, atol=1e-5)
+        hits += hit.sum()
+    assert hits > 200
+
+
+def test_gridpoints_inside_a_merged_stage_get_x_on_its_line(robot_by_name):
+    """A quintic start's short intervals are solved as part of the next (one r̈ across the
+    stage), so x = ṙ² at the gridpoints inside a stage lies on the line in r between the
+    stage's ends, and every interval of the stage has the same u."""
+    from dynsim.evaluation import _topp
+
+    robot, task = robot_by_name("xarm7"), dynsim.load_task("bench_top")
+    motion = dynsim.plan(robot, task, base=task.base_for("xarm7"))
+    dyn = _topp.PathDynamics(robot, motion, robot.has_drive_model, 1.0)
+    grid = _topp.path_grids(motion)[0]
+    solved = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    kept = _topp.stages(grid.r)
+    merged = np.flatnonzero(np.diff(kept) > 1)
+    assert len(merged) >= 1
+    for s in merged:
+        lo, hi = kept[s], kept[s + 1]
+        line = np.interp(grid.r[lo:hi + 1], grid.r[[lo, hi]], solved.x[[lo, hi]])
+        np.testing.assert_allclose(solved.x[lo:hi + 1], line, rtol=1e-9, atol=1e-12)
+        assert np.all(solved.u[lo:hi] == solved.u[lo])
