@@ -65,3 +65,50 @@ def test_a_double_integrator_is_turned_in_its_bang_bang_time(setting, spacing):
     np.testing.assert_allclose(np.abs(sol.u), ACCELERATION / TURN, rtol=2e-5)
     half = len(sol.u) // 2
     assert (sol.u[:half] > 0).all() and (sol.u[half:] < 0).all()
+
+
+def _one_joint_optimum(r: np.ndarray, accelerate: float, brake: float, start: float,
+                       stop: float) -> float:
+    """The fastest rest-to-rest time on gridpoints r with r̈ constant per interval, for one
+    joint with constant limits: the textbook forward and backward integration of
+    x = ṙ², x_i+1 <= x_i + 2 h u_max and x_i <= x_i+1 + 2 h u_brake; ``start`` and ``stop``
+    are the limits of the first and last interval (the arm at rest at their ends)."""
+    h = np.diff(r)
+    up = np.full(len(h), accelerate)
+    down = np.full(len(h), brake)
+    up[0], down[-1] = start, stop
+    forward, backward = np.zeros(len(r)), np.zeros(len(r))
+    for i in range(len(h)):
+        forward[i + 1] = forward[i] + 2 * h[i] * up[i]
+    for i in range(len(h) - 1, -1, -1):
+        backward[i] = backward[i + 1] + 2 * h[i] * down[i]
+    rd = np.sqrt(np.minimum(forward, backward))
+    return float(np.sum(2 * h / (rd[:-1] + rd[1:])))
+
+
+def test_coulomb_friction_slows_the_start_and_speeds_the_braking(setting, robot_by_name):
+    """The same turn with Coulomb friction Tc on the joint (drive model): moving, it takes Tc
+    from the acceleration and gives it to the braking; at rest (the two ends) it is off, so
+    the last interval, which ends at rest, brakes at τ_max alone. The timing is that of the
+    forward-backward integration of the one-joint problem on the same gridpoints."""
+    from dynsim.serial.robot import Robot
+
+    slow, motion, q0, _ = setting
+    tc = 0.3 * slow.effort_limits[-1]
+    coulomb = np.zeros((slow.dof, 2))
+    coulomb[-1] = (tc, -tc)
+    ur5 = robot_by_name("ur5")
+    rough = Robot(replace(slow.chain, coulomb=coulomb), ur5.urdf_path, ur5.tool_frame,
+                  tool=ur5.tool, reach_m=ur5.reach_m)
+    assert rough.has_drive_model
+    grid = _grid(np.linspace(0.0, 1.0, 201), q0)
+    dyn = _topp.PathDynamics(rough, motion, True, 1.0)
+    (co,) = dyn.coefficients([grid])
+    sol = _topp.retime(grid, co, dyn)
+    inertia, limit = rough.mass_matrix(q0)[-1, -1], rough.effort_limits[-1]
+    per = inertia * TURN  # torque per unit r̈
+    expected = _one_joint_optimum(grid.r, (limit - tc) / per, (limit + tc) / per,
+                                  (limit - tc) / per, limit / per)
+    assert sol.durations.sum() == pytest.approx(expected, rel=1e-6)
+    frictionless = 2.0 * np.sqrt(TURN / ACCELERATION)
+    assert sol.durations.sum() > frictionless * 1.01  # friction costs time here
