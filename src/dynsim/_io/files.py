@@ -57,6 +57,19 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
+def file_stamp(path: str | os.PathLike[str]) -> str:
+    """``path`` resolved, with its size and modification time.
+
+    A cache key that changes when the file does (the caches of what is computed from
+    files: the 3-D pages' meshes, the collision pairs).
+
+    Raises:
+        OSError: the file cannot be read.
+    """
+    stat = Path(path).stat()
+    return f"{Path(path).resolve()}:{stat.st_size}:{stat.st_mtime_ns}"
+
+
 def safe_filename(name: str) -> str:
     """``name`` usable as one path component: only letters, digits and ``_ . -``, no dot first."""
     clean = re.sub(r"[^A-Za-z0-9_.-]", "_", str(name)).lstrip(".")

@@ -28,7 +28,7 @@ import umsgpack
 import yourdfpy
 from meshcat.animation import Animation
 
-from dynsim._io import atomic_write_bytes, atomic_write_text
+from dynsim._io import atomic_write_bytes, atomic_write_text, file_stamp
 from dynsim.compile import cache_dir
 from dynsim.errors import ModelError
 from dynsim.geometry import collision_pinocchio_backend as backend
@@ -208,9 +208,7 @@ def _mesh_file(path: str) -> tuple[tuple[trimesh.Trimesh, int], ...]:
     time: reading a COLLADA file and merging its vertices takes most of a page's time. An
     unreadable cache entry is computed again.
     """
-    stat = Path(path).stat()
-    key = hashlib.sha256(f"{MESH_CACHE_VERSION}|{Path(path).resolve()}|{stat.st_size}|"
-                         f"{stat.st_mtime_ns}".encode()).hexdigest()[:20]
+    key = hashlib.sha256(f"{MESH_CACHE_VERSION}|{file_stamp(path)}".encode()).hexdigest()[:20]
     stored = cache_dir() / "meshes" / f"{key}.npz"
     try:
         with np.load(stored, allow_pickle=False) as data:

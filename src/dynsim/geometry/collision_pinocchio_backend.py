@@ -30,7 +30,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from dynsim._io import atomic_write_bytes
+from dynsim._io import atomic_write_bytes, file_stamp
 from dynsim.compile import cache_dir
 from dynsim.errors import DynsimError, ModelError
 from dynsim.geometry.pairs_pinocchio_backend import allowed_body_pairs
@@ -83,8 +83,7 @@ def robot_geometry(urdf: str, package_dirs: tuple[str, ...]) -> RobotGeometry:
                          ) from err
     files = [urdf] + sorted({obj.meshPath for obj in gm.geometryObjects
                              if obj.meshPath and Path(obj.meshPath).is_file()})
-    source = "|".join(f"{Path(f).resolve()}:{Path(f).stat().st_size}:{Path(f).stat().st_mtime_ns}"
-                      for f in files) + "|" + "|".join(package_dirs)
+    source = "|".join([*map(file_stamp, files), *package_dirs])
     objects, hulls = [], 0
     for obj in gm.geometryObjects:
         geo = obj.geometry
