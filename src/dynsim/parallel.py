@@ -85,8 +85,8 @@ def one_blas_thread() -> Iterator[None]:
     dynsim's matrix products are small (a few joints by a few hundred samples) and many;
     OpenBLAS spreads each over every core, which costs more than it gives and stalls
     whenever another process holds a core: with the second core busy, the Panda's
-    time-optimal timing took 117 ms with two BLAS threads and 34 ms with one (the LP
-    set-up of toppra multiplies 91 × 43 matrices). Parallel work is done by processes
+    time-optimal timing took 117 ms with two BLAS threads and 34 ms with one (then with
+    toppra, whose LP set-up multiplies 91 × 43 matrices). Parallel work is done by processes
     instead (:func:`fork_map`, :func:`dask_client`). The previous limit is restored on
     exit; nesting is cheap (~10 µs).
     """

@@ -383,41 +383,16 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
         dq: q′ at each point, (2N+1, n).
         min_span: see :func:`stages`.
     """
-    import toppra  # only when asked: it imports matplotlib.pyplot
-    from toppra.constraint import DiscretizationType, LinearConstraint
+    from dynsim.evaluation._reachability import parameterize  # numba: only when asked
 
-    n = co.a.shape[1]
     with np.errstate(divide="ignore"):
         x_max = np.minimum(np.min((speed / np.abs(dq)) ** 2, axis=1), X_CAP)
     kept = stages(grid.r, min_span)
-    params = _stage_rows(grid, co, friction, torque, x_max, kept)
-    xbound = np.column_stack([np.zeros(len(kept)), x_max[kept]])
-    cols = params[0].shape[1]
-
-    class CheckSamples(LinearConstraint):
-        """row <= 1 for every normalised limit at a stage's check samples; x <= x_max."""
-
-        def __init__(self) -> None:
-            super().__init__()
-            self.set_discretization_type(DiscretizationType.Collocation)  # built in already
-            self.identical = True
-
-        def compute_constraint_params(self, path, gridpoints):  # noqa: D102
-            return (*params, np.eye(cols), np.ones(cols), None, xbound)  # (…, ubound, xbound)
-
-    class Interval(toppra.interpolator.AbstractGeometricPath):
-        """The path parameter's range; the path itself enters through the coefficients."""
-
-        path_interval = np.array([0.0, 1.0])
-        dof = n
-
-    algo = toppra.algorithm.TOPPRA([CheckSamples()], Interval(), gridpoints=grid.r[kept],
-                                   solver_wrapper="seidel")
-    _, sd, _ = algo.compute_parameterization(0.0, 0.0)
-    if sd is None or not np.all(np.isfinite(sd)):
+    a, b, c = _stage_rows(grid, co, friction, torque, x_max, kept)
+    xs = parameterize(a, b, c, np.column_stack([np.zeros(len(kept)), x_max[kept]]),
+                      grid.r[kept])
+    if xs is None:
         return None
-    xs = np.maximum(sd, 0.0) ** 2
-    xs[0] = xs[-1] = 0.0
     us = np.diff(xs) / (2.0 * np.diff(grid.r[kept]))
     stage = np.searchsorted(kept, np.arange(len(grid.r) - 1), side="right") - 1  # per interval
     u = us[stage]

@@ -5,7 +5,8 @@ of a fixed joint path q(r), r ∈ [0, 1]: q̇ = q′ṙ and q̈ = q′r̈ + q″
 x = ṙ² the joint torques are τ = a u + b x + c + v √x, with a = M q′ (+ rotor inertia),
 b = M q″ + C(q, q′)q′ (+ rotor inertia), c = g(q) + Coulomb friction and v = G²B q′
 (viscous friction), all from dynsim's batched dynamics (hand path), and the speed limits
-are x <= (q̇_max/|q′|)². TOPP-RA (``toppra``, seidel solver) finds the fastest x(r) on the
+are x <= (q̇_max/|q′|)². TOPP-RA (:mod:`dynsim.evaluation._reachability`, its two passes
+compiled, the same answer as toppra's seidel solver on the same rows) finds the fastest x(r) on the
 motion's own samples of the segment, with r̈ constant between gridpoints, so each interval
 takes 2Δr / (ṙ_i + ṙ_i+1) (an interval under 1e-3 of the mean, as a quintic profile's first
 and last are, shares the r̈ of its neighbour: see :func:`dynsim.evaluation._topp.stages`);

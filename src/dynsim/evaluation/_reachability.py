@@ -1,0 +1,215 @@
+"""TOPP-RA's two passes over a segment's stage rows, compiled with numba.
+
+The problem is TOPP-RA's (Pham & Pham, "A new approach to time-optimal path
+parameterization based on reachability analysis", IEEE T-RO 34(3), 2018), in the form
+toppra's ``TOPPRA`` solves it with its ``seidel`` solver: stages i = 0 … S at gridpoints
+r_i, spans Δ_i = r_{i+1} − r_i; u_i = r̈ on [r_i, r_{i+1}], x_i = ṙ² at r_i and
+x_{i+1} = x_i + 2Δ_i u_i; every stage holds its rows a·u + b·x + c <= 1 and its bounds
+on x, and |u| <= :data:`U_BOUND`.
+
+- Backward pass: the controllable sets K_i = [lo_i, hi_i], the x_i from which an
+  admissible u_i reaches K_{i+1}; K_S = {0} (at rest at the end).
+- Forward pass: from x_0 = 0 (at rest), the largest admissible u_i that stays in K_{i+1}.
+
+Each stage's LP has two variables. For a fixed x the admissible u form an interval
+[L(x), U(x)]: L the largest of the lower lines (rows with a < 0, and x + 2Δu >= lo_{i+1}),
+U the smallest of the upper lines (a > 0, and x + 2Δu <= hi_{i+1}); rows with |a| at most
+:data:`A_TINY` bound x alone. The gap g = L − U is convex and piecewise linear in x, and
+the stage's x range is where g <= 0; its ends are found by Newton's method on g from the
+x bounds inwards: on a convex piecewise-linear function Newton's iterates move
+monotonically towards the end and land on it exactly (each step takes a new pair of active
+lines, usually one to three steps). The optimum of each LP is therefore the exact vertex,
+like toppra's Seidel solver's, and the two agree to rounding.
+
+Unlike toppra, the forward pass does not take each x_{i+1} 1e-8 lower as a guard against
+rounding (that costs up to 1e-8 per stage and makes the next stage's u lower than the one
+solved for); an x_i that its controllable set holds only to rounding takes the upper end
+of its u range, and a stage that is not admissible beyond rounding is retried with x_i
+reduced, as toppra does.
+
+Why not toppra itself: its passes are a Python loop over the stages around a Cython LP,
+~18 µs a stage (20 ms of a UR5 evaluation's ~95 ms); these take ~1 µs a stage. toppra stays
+the oracle in the tests (the same rows, the same answer to 1e-9).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Bound on |u| = |r̈| of every stage [1/s²] (toppra's seidel wrapper's variable bound).
+U_BOUND = 1e8
+
+#: A row whose |a| is at most this bounds x alone [-] (toppra's Seidel tolerance).
+A_TINY = 1e-10
+
+#: Newton steps allowed for one end of a controllable set (a few are used).
+MAX_STEPS = 60
+
+#: Largest excess of the lower end of a forward stage's u range over its upper end that is
+#: taken as rounding, relative to 1 + |upper end| [-].
+ROUNDING = 1e-12
+
+#: Retries of a forward stage that is not admissible at x_i, each with x_i reduced by
+#: ``max(REDUCE_ABS, REDUCE_REL·x_i)`` [1/s², -] (toppra's ``MAX_TRIES`` and reduction).
+MAX_TRIES = 10
+REDUCE_ABS, REDUCE_REL = 1e-8, 1e-3
+
+
+def _compiled(function):
+    """``function`` compiled by numba, cached on disk where a cache folder can be written."""
+    import numba
+
+    try:
+        return numba.njit(cache=True)(function)
+    except RuntimeError:  # no writable place for numba's cache: compile in each process
+        return numba.njit(function)
+
+
+def _u_range(a, b, c, x, two_delta, lo_next, hi_next):
+    """The admissible u at x: (L, dL/dx, U, dU/dx), from a stage's rows and the next set.
+
+    ``two_delta`` = 2Δ_i, or 0 at a stage without a next set (the lines of x + 2Δu are
+    then left out).
+    """
+    low, low_slope, high, high_slope = -U_BOUND, 0.0, U_BOUND, 0.0
+    for j in range(a.shape[0]):
+        aj = a[j]
+        if aj > A_TINY or aj < -A_TINY:
+            value = (1.0 - c[j] - b[j] * x) / aj
+            slope = -b[j] / aj
+            if aj > 0.0:
+                if value < high:
+                    high, high_slope = value, slope
+            elif value > low:
+                low, low_slope = value, slope
+    if two_delta > 0.0:
+        value = (hi_next - x) / two_delta
+        if value < high:
+            high, high_slope = value, -1.0 / two_delta
+        value = (lo_next - x) / two_delta
+        if value > low:
+            low, low_slope = value, -1.0 / two_delta
+    return low, low_slope, high, high_slope
+
+
+def _x_bounds(a, b, c, x_low, x_high):
+    """A stage's bounds on x: its own and those of its rows without u (|a| <= A_TINY).
+
+    (low, high); low > high where no x holds them (a row 0·x + c <= 1 with c > 1 too).
+    """
+    low, high = max(x_low, 0.0), x_high
+    for j in range(a.shape[0]):
+        if -A_TINY <= a[j] <= A_TINY:
+            if b[j] > 0.0:
+                high = min(high, (1.0 - c[j]) / b[j])
+            elif b[j] < 0.0:
+                low = max(low, (1.0 - c[j]) / b[j])
+            elif c[j] > 1.0:
+                return 1.0, 0.0
+    return low, high
+
+
+def _x_end(a, b, c, start, stop, two_delta, lo_next, hi_next):
+    """The end of a stage's x range reached from ``start`` towards ``stop``, or NaN.
+
+    Newton's method on the convex gap g(x) = L(x) − U(x): from the upper bound it moves
+    down (needs dg/dx > 0), from the lower bound up (needs dg/dx < 0); a slope of the
+    wrong sign, or a step past ``stop``, means no x of the range is admissible.
+    """
+    x = start
+    upward = stop > start
+    for _ in range(MAX_STEPS):
+        low, low_slope, high, high_slope = _u_range(a, b, c, x, two_delta, lo_next, hi_next)
+        gap = low - high
+        if gap <= 0.0:
+            return x
+        slope = low_slope - high_slope
+        if (slope >= 0.0) if upward else (slope <= 0.0):
+            return np.nan
+        moved = x - gap / slope
+        if moved == x:  # the step is below x's last digit: at the vertex to rounding
+            return x
+        if (moved > stop) if upward else (moved < stop):
+            return np.nan
+        x = moved
+    return np.nan
+
+
+def _controllable_sets(a, b, c, x_bound, r):
+    """K_i = [lo_i, hi_i] of every stage, (S+1, 2); NaN from the first empty one back."""
+    last = len(r) - 1
+    sets = np.full((last + 1, 2), np.nan)
+    sets[last] = 0.0
+    for i in range(last - 1, -1, -1):
+        low, high = _x_bounds(a[i], b[i], c[i], x_bound[i, 0], x_bound[i, 1])
+        if low > high:
+            return sets
+        two_delta = 2.0 * (r[i + 1] - r[i])
+        lo_next, hi_next = sets[i + 1, 0], sets[i + 1, 1]
+        top = _x_end(a[i], b[i], c[i], high, low, two_delta, lo_next, hi_next)
+        if np.isnan(top):
+            return sets
+        bottom = _x_end(a[i], b[i], c[i], low, top, two_delta, lo_next, hi_next)
+        if np.isnan(bottom):
+            return sets
+        sets[i, 0], sets[i, 1] = bottom, top
+    return sets
+
+
+def _forward(a, b, c, sets, r):
+    """The x at every gridpoint, (S+1,): the largest admissible u at each stage from x_0 = 0.
+
+    An x_i that K_i holds only to rounding takes the upper end of its u range even where
+    that is below the lower end by :data:`ROUNDING` or less (a row then exceeds 1 by
+    rounding); beyond that the stage is retried with x_i reduced, :data:`MAX_TRIES` times,
+    then NaN from there on.
+    """
+    last = len(r) - 1
+    xs = np.full(last + 1, np.nan)
+    xs[0] = 0.0
+    for i in range(last):
+        two_delta = 2.0 * (r[i + 1] - r[i])
+        x = xs[i]
+        admissible = False
+        for _ in range(MAX_TRIES + 1):
+            low, _ls, high, _hs = _u_range(a[i], b[i], c[i], x, two_delta,
+                                           sets[i + 1, 0], sets[i + 1, 1])
+            if low <= high + ROUNDING * (1.0 + abs(high)):
+                admissible = True
+                break
+            x = max(x - REDUCE_ABS, (1.0 - REDUCE_REL) * x)
+        if not admissible:
+            return xs
+        xs[i] = x
+        xs[i + 1] = min(sets[i + 1, 1], max(sets[i + 1, 0], x + two_delta * high))
+    return xs
+
+
+_u_range = _compiled(_u_range)
+_x_bounds = _compiled(_x_bounds)
+_x_end = _compiled(_x_end)
+_controllable_sets = _compiled(_controllable_sets)
+_forward = _compiled(_forward)
+
+
+def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarray,
+                 r: np.ndarray) -> np.ndarray | None:
+    """The time-optimal x = ṙ² at the gridpoints from rest to rest, or None.
+
+    Args:
+        a: each stage's rows' coefficients of u, (S+1, m) (the last stage's rows are not
+            read: x is 0 there).
+        b: their coefficients of x, (S+1, m).
+        c: their constant terms, (S+1, m): a row is ``a u + b x + c <= 1``.
+        x_bound: each stage's bounds on x [1/s²], (S+1, 2).
+        r: the gridpoints, strictly increasing, (S+1,).
+
+    Returns:
+        x [1/s²], (S+1,), with x_0 = x_S = 0; None if some stage is not controllable.
+    """
+    a, b, c, x_bound, r = (np.ascontiguousarray(v, dtype=float) for v in (a, b, c, x_bound, r))
+    sets = _controllable_sets(a, b, c, x_bound, r)
+    if np.isnan(sets).any():
+        return None
+    xs = _forward(a, b, c, sets, r)
+    return None if np.isnan(xs).any() else xs

@@ -1,0 +1,153 @@
+"""TOPP-RA's compiled passes (evaluation._reachability) against answers found without them.
+
+- A double integrator (|u| <= A, x <= x_max) has the bang-bang profile in closed form.
+- TOPP-RA's profile is the pointwise largest of all admissible ones (Pham & Pham 2018,
+  Thm. 1), so at every gridpoint it equals the LP "largest x_k over every admissible
+  (x_0 … x_S, u_0 … u_{S−1})", solved here by HiGHS on the whole problem at once.
+- toppra (its seidel solver) on the same rows gives the same profile.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from dynsim.evaluation import _reachability
+from dynsim.evaluation._reachability import parameterize
+
+#: What toppra's forward pass gives up against the optimum: its guard against rounding takes
+#: each x_{i+1} 1e-8 lower (or 1e-4 of it where x < 1e-4) [1/s²], stage after stage.
+TOPPRA_GUARD = 1e-8
+
+
+def _double_integrator(r: np.ndarray, accel: float, x_max: float):
+    """Rows |u| <= accel, bound x <= x_max, at every gridpoint."""
+    count = len(r)
+    a = np.tile([1.0 / accel, -1.0 / accel], (count, 1))
+    zero = np.zeros_like(a)
+    bound = np.column_stack([np.zeros(count), np.full(count, x_max)])
+    return a, zero, zero.copy(), bound
+
+
+@pytest.mark.parametrize("x_max", [1e3, 3.0])  # bang-bang, and with a speed limit reached
+def test_a_double_integrator_gets_its_bang_bang_profile(x_max):
+    rng = np.random.default_rng(1)
+    r = np.r_[0.0, np.sort(rng.uniform(0.0, 1.0, 60)), 1.0]
+    accel = 4.0
+    a, b, c, bound = _double_integrator(r, accel, x_max)
+    x = parameterize(a, b, c, bound, r)
+    exact = np.minimum.reduce([2 * accel * r, 2 * accel * (1 - r), np.full_like(r, x_max)])
+    assert x[0] == 0.0 and x[-1] == 0.0
+    np.testing.assert_allclose(x, exact, rtol=1e-12, atol=1e-12)
+
+
+def _random_problem(rng, stages: int, rows: int):
+    """Rows a u + b x + c <= 1 that rest (u = 0, x = 0) satisfies, with speed bounds."""
+    a = rng.normal(size=(stages + 1, rows))
+    b = rng.normal(scale=0.3, size=(stages + 1, rows))
+    c = rng.uniform(-0.5, 0.8, size=(stages + 1, rows))
+    a[:, 0], b[:, 0], c[:, 0] = 0.0, rng.uniform(0.01, 0.1, stages + 1), 0.0  # x <= 1/b
+    bound = np.column_stack([np.zeros(stages + 1), rng.uniform(5.0, 50.0, stages + 1)])
+    r = np.r_[0.0, np.cumsum(rng.uniform(0.5, 1.5, stages))]
+    return a, b, c, bound, r / r[-1]
+
+
+def _largest_x(a, b, c, bound, r, k: int) -> float:
+    """max x_k over every admissible profile from rest to rest (HiGHS, variables x then u)."""
+    count = len(r) - 1
+    spans = np.diff(r)
+    rows, rhs = [], []
+    for i in range(count):  # stage i's rows in (x_i, u_i)
+        for j in range(a.shape[1]):
+            row = np.zeros(2 * count + 1)
+            row[i], row[count + 1 + i] = b[i, j], a[i, j]
+            rows.append(row)
+            rhs.append(1.0 - c[i, j])
+    equal = np.zeros((count, 2 * count + 1))  # x_{i+1} − x_i − 2Δ_i u_i = 0
+    for i in range(count):
+        equal[i, i], equal[i, i + 1], equal[i, count + 1 + i] = -1.0, 1.0, -2 * spans[i]
+    x_bounds = list(zip(bound[:, 0], bound[:, 1], strict=True))
+    x_bounds[0] = x_bounds[-1] = (0.0, 0.0)
+    cost = np.zeros(2 * count + 1)
+    cost[k] = -1.0
+    result = linprog(cost, A_ub=np.array(rows), b_ub=rhs, A_eq=equal, b_eq=np.zeros(count),
+                     bounds=x_bounds + [(-_reachability.U_BOUND, _reachability.U_BOUND)] * count,
+                     method="highs")
+    assert result.status == 0
+    return -result.fun
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_profile_is_the_largest_admissible_at_every_gridpoint(seed):
+    rng = np.random.default_rng(seed)
+    a, b, c, bound, r = _random_problem(rng, stages=24, rows=8)
+    x = parameterize(a, b, c, bound, r)
+    largest = np.array([_largest_x(a, b, c, bound, r, k) for k in range(len(r))])
+    assert largest.max() > 0.3  # the rows leave room to move
+    np.testing.assert_allclose(x, largest, rtol=1e-9, atol=1e-12)
+    # and it is admissible: every stage's rows hold at its (u, x)
+    u = np.diff(x) / (2 * np.diff(r))
+    values = a[:-1] * u[:, None] + b[:-1] * x[:-1, None] + c[:-1]
+    assert values.max() <= 1.0 + 1e-12
+    assert np.all(x <= bound[:, 1] + 1e-12)
+
+
+def test_the_last_stages_rows_are_not_read():
+    rng = np.random.default_rng(3)
+    a, b, c, bound, r = _random_problem(rng, stages=10, rows=5)
+    x = parameterize(a, b, c, bound, r)
+    c[-1] = 5.0  # unholdable at rest, but x_S = 0 is fixed, not solved for
+    np.testing.assert_array_equal(parameterize(a, b, c, bound, r), x)
+
+
+def test_a_stage_that_cannot_be_held_or_left_towards_rest_makes_it_fail():
+    rng = np.random.default_rng(4)
+    a, b, c, bound, r = _random_problem(rng, stages=10, rows=5)
+    assert parameterize(a, b, c, bound, r) is not None
+    empty = [v.copy() for v in (a, b, c)]
+    empty[0][4, 1], empty[1][4, 1], empty[2][4, 1] = 0.0, 0.0, 1.5  # 1.5 <= 1 at stage 4
+    assert parameterize(*empty, bound, r) is None
+    # a stage where u >= 1 at any x cannot be left towards rest at the next gridpoint
+    a[-2], b[-2], c[-2] = -1.0, 0.0, 2.0  # −u + 2 <= 1
+    assert parameterize(a, b, c, bound, r) is None
+
+
+def test_rows_without_u_bound_x():
+    r = np.linspace(0.0, 1.0, 21)
+    a, b, c, bound = _double_integrator(r, 4.0, 1e3)
+    a = np.column_stack([a, np.zeros(len(r))])
+    b = np.column_stack([b, np.full(len(r), 0.5)])  # 0.5 x <= 1: x <= 2
+    c = np.column_stack([c, np.zeros(len(r))])
+    x = parameterize(a, b, c, bound, r)
+    exact = np.minimum.reduce([8 * r, 8 * (1 - r), np.full_like(r, 2.0)])
+    np.testing.assert_allclose(x, exact, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", [5, 6])
+def test_toppra_gives_the_same_profile_on_the_same_rows(seed):
+    toppra = pytest.importorskip("toppra")
+    from toppra.constraint import DiscretizationType, LinearConstraint
+
+    rng = np.random.default_rng(seed)
+    a, b, c, bound, r = _random_problem(rng, stages=200, rows=12)
+    cols = a.shape[1]
+
+    class Rows(LinearConstraint):
+        def __init__(self) -> None:
+            super().__init__()
+            self.set_discretization_type(DiscretizationType.Collocation)
+            self.identical = True
+
+        def compute_constraint_params(self, path, gridpoints):  # noqa: D102
+            return a, b, c, np.eye(cols), np.ones(cols), None, bound
+
+    class Interval(toppra.interpolator.AbstractGeometricPath):
+        path_interval = np.array([0.0, 1.0])
+        dof = 1
+
+    _, sd, _ = toppra.algorithm.TOPPRA([Rows()], Interval(), gridpoints=r,
+                                       solver_wrapper="seidel").compute_parameterization(0, 0)
+    x = parameterize(a, b, c, bound, r)
+    assert np.all(x >= sd**2 - 1e-12)  # toppra stays below by its guard, and only by it
+    np.testing.assert_allclose(x, sd**2, rtol=1e-9, atol=TOPPRA_GUARD * len(r))
