@@ -268,11 +268,10 @@ def test_bad_input_is_refused_in_one_line(solved):
 @pytest.mark.parametrize("name", ["xarm7", "kinova_gen2", "ur10"])
 def test_a_quintic_start_is_timed_optimally_and_holds_every_limit(robot_by_name, name):
     """A quintic profile starts as r ∝ t³: the first interval of each segment is ~3e-4 of
-    the mean, where TOPP-RA alone finds no traversal. It is solved as part of the next one
-    (constant r̈ across both, so x stays linear in r there; for the UR10 the next few
-    too, where TOPP-RA still fails): the timing is time-optimal,
-    holds every limit at every sample (full inverse dynamics, both backends) and lies
-    between the speed limits alone and the fastest uniform scaling."""
+    the mean, where toppra's solver found no traversal (xarm7, kinova_gen2, and the next
+    few intervals for the UR10). The timing is time-optimal, holds every limit at every
+    sample (full inverse dynamics, both backends) and lies between the speed limits alone
+    and the fastest uniform scaling."""
     from dynsim.evaluation import _topp
 
     robot, task = robot_by_name(name), dynsim.load_task("bench_top")
@@ -280,9 +279,7 @@ def test_a_quintic_start_is_timed_optimally_and_holds_every_limit(robot_by_name,
     assert ev.cycle_time_method == "time-optimal"
     best = ev.time_optimal
     for grid in _topp.path_grids(ev.motion):
-        kept = _topp.stages(grid.r)
-        assert np.all(np.isin([1, len(grid.r) - 2], kept, invert=True))  # the cubic ends merged
-        assert len(kept) >= len(grid.r) - 4
+        assert np.diff(grid.r).min() < 1e-3 * np.diff(grid.r).mean()  # the cubic ends
     for backend in ("hand", "pinocchio"):
         torque, speed = _ratios(robot, best.motion, backend)
         assert max(torque.max(), speed.max()) <= 1 + 1e-6
@@ -294,9 +291,3 @@ def test_a_quintic_start_is_timed_optimally_and_holds_every_limit(robot_by_name,
     assert best.cycle_time_s <= ev.scaled_cycle_time_s * (1 + 1e-9)
 
 
-def test_a_grid_without_short_intervals_is_solved_on_every_gridpoint(solved):
-    from dynsim.evaluation import _topp
-
-    _, ev, _ = solved("ur5")
-    for grid in _topp.path_grids(ev.motion):  # the default task's trapezoids
-        assert np.array_equal(_topp.stages(grid.r), np.arange(len(grid.r)))

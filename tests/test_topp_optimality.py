@@ -45,14 +45,12 @@ def setting(robot_by_name):
 
 @pytest.mark.parametrize("spacing", ["uniform", "quintic"])
 def test_a_double_integrator_is_turned_in_its_bang_bang_time(setting, spacing):
-    """Uniform gridpoints, and those of a quintic profile (r ∝ t³ at the ends: the
-    shortest intervals are solved with their neighbours), the switch at r = 1/2 in both."""
+    """Uniform gridpoints, and those of a quintic profile (r ∝ t³ at the ends: the first
+    interval is ~1e-6 of the path), the switch at r = 1/2 in both."""
     robot, motion, q0, exact = setting
     s = np.linspace(0.0, 1.0, 201)
     r = s if spacing == "uniform" else s**3 * (10 - 15 * s + 6 * s**2)
     grid = _grid(r, q0)
-    if spacing == "quintic":
-        assert len(_topp.stages(r)) < len(r)  # some intervals are merged
     dyn = _topp.PathDynamics(robot, motion, False, 1.0)
     (co,) = dyn.coefficients([grid])
     sol = _topp.retime(grid, co, dyn)
@@ -60,9 +58,9 @@ def test_a_double_integrator_is_turned_in_its_bang_bang_time(setting, spacing):
     torque, speed = sol.torque_ratio, sol.speed_ratio
     assert torque[..., -1].max() <= 1.0 and torque[..., -1].max() == pytest.approx(1.0, abs=2e-7)
     assert speed.max() < 1.0  # the speed limit is not what binds
-    # bang-bang: r̈ = ± a / L throughout, accelerating then braking (to the LP's tolerance:
-    # 1e-5 on the merged stages of the quintic grid, each spanning ~1e-4 of the path)
-    np.testing.assert_allclose(np.abs(sol.u), ACCELERATION / TURN, rtol=2e-5)
+    # bang-bang: r̈ = ± a / L throughout, accelerating then braking (within the limits
+    # shrunk by the solver slack, 1e-7)
+    np.testing.assert_allclose(np.abs(sol.u), ACCELERATION / TURN, rtol=2e-7)
     half = len(sol.u) // 2
     assert (sol.u[:half] > 0).all() and (sol.u[half:] < 0).all()
 

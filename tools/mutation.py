@@ -75,6 +75,7 @@ MODULES: dict[str, list[str]] = {
                               "test_metrics*.py"],
     "evaluation/time_optimal.py": ["test_time_optimal*.py", "test_topp*.py"],
     "evaluation/_topp.py": ["test_time_optimal*.py", "test_topp*.py"],
+    "evaluation/_reachability.py": ["test_reachability.py", "test_topp_optimality.py"],
     "evaluation/ranking.py": ["test_ranking.py", "test_evaluation_edges*.py"],
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_payload*.py"],
@@ -236,6 +237,7 @@ def run_module(module: str, tests: list[str], max_mutants: int | None, jobs: int
         chosen = sorted(random.Random(seed).sample(names, max_mutants))
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # only the mutated copy
     env["MPLBACKEND"] = "Agg"
+    env["NUMBA_DISABLE_JIT"] = "1"  # mutmut's trampolines are Python: run numba's code as such
     log = work / "mutmut.log"
     with open(log, "w", encoding="utf-8") as out:
         proc = subprocess.run([_mutmut(), "run", "--max-children", str(jobs), *chosen], cwd=work,

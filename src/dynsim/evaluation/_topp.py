@@ -293,16 +293,12 @@ def retime(grid: PathGrid, co: Coefficients, dyn: PathDynamics) -> Retimed | Non
     speed = np.tile(dyn.speed * (1.0 - SOLVER_SLACK), (2 * count + 1, 1))
     rd = np.zeros(2 * count + 1)
     dq = grid.points()[1]
-    solves = friction_iterations = tightenings = level = 0
+    solves = friction_iterations = tightenings = 0
     while solves < MAX_SOLVES:
         friction = linearised(co.v, rd)
         solves += 1
-        while level < len(MIN_SPANS):  # coarser near rest only where it fails
-            solved = _solve(grid, co, friction, torque, speed, dq, MIN_SPANS[level])
-            if solved is not None and not np.any(solved[0][1:-1] <= 0.0):
-                break
-            level += 1
-        else:
+        solved = _solve(grid, co, friction, torque, speed, dq)
+        if solved is None or np.any(solved[0][1:-1] <= 0.0):
             raise ConvergenceError(
                 f"{dyn.robot.name}: segment {grid.segment}: TOPP-RA found no traversal "
                 f"(solve {solves}) although the static torques are within the limits",
@@ -365,13 +361,9 @@ def _excess(ratio: np.ndarray) -> np.ndarray | None:
 
 
 def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndarray],
-           torque: np.ndarray, speed: np.ndarray, dq: np.ndarray, min_span: float
+           torque: np.ndarray, speed: np.ndarray, dq: np.ndarray
            ) -> tuple[np.ndarray, np.ndarray] | None:
     """One TOPP-RA solve from rest to rest; (x at the gridpoints, u per interval) or None.
-
-    Intervals shorter than ``min_span`` of the mean are solved as part of the next one
-    (:func:`stages`); x is linear in r where u is constant, so their gridpoints get x
-    exactly, and every check sample is still held.
 
     Args:
         grid: the segment.
@@ -381,67 +373,35 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
         torque: the torque limits held at each point, (2N+1, n) [N·m | N].
         speed: the speed limits held at each point, (2N+1, n) [rad/s | m/s].
         dq: q′ at each point, (2N+1, n).
-        min_span: see :func:`stages`.
     """
     from dynsim.evaluation._reachability import parameterize  # numba: only when asked
 
     with np.errstate(divide="ignore"):
         x_max = np.minimum(np.min((speed / np.abs(dq)) ** 2, axis=1), X_CAP)
-    kept = stages(grid.r, min_span)
-    a, b, c = _stage_rows(grid, co, friction, torque, x_max, kept)
-    xs = parameterize(a, b, c, np.column_stack([np.zeros(len(kept)), x_max[kept]]),
-                      grid.r[kept])
-    if xs is None:
+    points = len(grid.r)
+    a, b, c = _stage_rows(grid, co, friction, torque, x_max)
+    x = parameterize(a, b, c, np.column_stack([np.zeros(points), x_max[:points]]), grid.r)
+    if x is None:
         return None
-    us = np.diff(xs) / (2.0 * np.diff(grid.r[kept]))
-    stage = np.searchsorted(kept, np.arange(len(grid.r) - 1), side="right") - 1  # per interval
-    u = us[stage]
-    x = np.r_[xs[stage] + 2.0 * u * (grid.r[:-1] - grid.r[kept][stage]), 0.0]
-    return x, u
-
-
-#: Intervals shorter than this fraction of a segment's mean interval are solved as part of
-#: the next one [-]; the later values only where TOPP-RA finds no traversal with the
-#: earlier. A quintic profile starts as r ∝ t³: its first interval is ~3e-4 of the mean on
-#: the bundled tasks, where TOPP-RA's controllable set at the first gridpoint comes out
-#: empty (the LP is degenerate at rest, x = 0, on a span that short); the next few can fail
-#: the same way (UR10 on bench_top: merged to 3e-2); a trapezoidal profile's first is ~1e-2.
-MIN_SPANS = (1e-3, 1e-2, 3e-2, 1e-1)
-
-
-def stages(r: np.ndarray, min_span: float = MIN_SPANS[0]) -> np.ndarray:
-    """The gridpoints TOPP-RA solves on, increasing, (S+1,).
-
-    All but those that end an interval shorter than ``min_span`` of the mean, or begin
-    one at the end of the segment; the first and the last always.
-    """
-    least = min_span * (r[-1] - r[0]) / (len(r) - 1)
-    kept = [0]
-    for k in range(1, len(r) - 1):
-        if r[k] - r[kept[-1]] >= least and r[-1] - r[k] >= least:
-            kept.append(k)
-    return np.array(kept + [len(r) - 1])
+    return x, np.diff(x) / (2.0 * np.diff(grid.r))
 
 
 def _stage_rows(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndarray],
-                torque: np.ndarray, x_max: np.ndarray, kept: np.ndarray
+                torque: np.ndarray, x_max: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The stage rows a, b, c, (S+1, columns): the check samples of each stage in (u, x_s).
+    """The stage rows a, b, c, each (N+1, 6n+1): an interval's check samples in (u, x_i).
 
-    Each row is ``a u + b x_s + c <= 1``. A check sample at distance d in r from the
-    stage's first gridpoint has x = x_s + 2 d u (u is constant on the stage), so its
-    torque τ = A u + B x + C gives the row (A + 2 d B) u + B x_s + C, divided by the limit,
-    once for +τ_max and once (negated) for −τ_max, and its speed x_s + 2 d u <= x_max.
-    A stage of one interval has three check samples: the leaving side of its gridpoint
-    (d = 0), the arriving side of the next (d = h) and the midpoint (d = h/2; its speed
-    row too, the gridpoints' speeds being toppra's bounds on x). A stage that also spans
-    shorter intervals (:func:`stages`) has the gridpoints and midpoints inside it as well,
-    their speeds included; other stages' extra rows are 0 <= 1. At the two ends the arm
-    is at rest, where the friction is off, and just after or before it, where it is on:
-    the rows there hold both (the larger c against +τ_max, the smaller against −τ_max).
-    The last stage has only its gridpoint's rows.
+    Each row is ``a u + b x_i + c <= 1``. A check sample at distance d in r from gridpoint
+    i has x = x_i + 2 d u (u is constant on the interval), so its torque τ = A u + B x + C
+    gives the row (A + 2 d B) u + B x_i + C, divided by the limit, once for +τ_max and once
+    (negated) for −τ_max: at the leaving side of gridpoint i (d = 0), the arriving side of
+    i + 1 (d = h) and the midpoint (d = h/2), whose speed x_i + h u <= x_max is the last
+    column (the gridpoints' speeds are the bounds on x). At the two ends the arm is at
+    rest, where the friction is off, and just after or before it, where it is on: the rows
+    there hold both (the larger c against +τ_max, the smaller against −τ_max). The last
+    stage has no rows (zeros: 0 <= 1); x = 0 there.
     """
-    count, n = len(grid.r) - 1, co.a.shape[1]
+    count = len(grid.r) - 1
     slope, offset = friction
     a, b, c = co.a / torque, (co.b + slope) / torque, (co.c + offset) / torque
     c_up, c_low = c.copy(), c.copy()
@@ -449,36 +409,14 @@ def _stage_rows(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np
         ends = [0, count]
         c_up[ends] = np.maximum(c[ends], co.rest / torque[ends])
         c_low[ends] = np.minimum(c[ends], co.rest / torque[ends])
-    r, last = grid.r, len(kept) - 1
-    stage = np.searchsorted(kept, np.arange(count), side="right") - 1  # of each interval
-    within = np.arange(count) - kept[stage]  # its place in its stage
-    spans = np.diff(kept)[stage]  # intervals in its stage
-    inner = within > 0  # intervals that start at a gridpoint inside their stage
-    r0 = r[kept][stage]
-    # (stage, slot, point, d) of every torque check sample, then of every speed one
-    torque_at = [(np.arange(last + 1), 0, kept, 0.0),  # leaving sides (the last: its own)
-                 (np.arange(last), 1, kept[1:], np.diff(r[kept])),  # arriving sides
-                 (stage, 2 + within, count + 1 + np.arange(count),
-                  r[:-1] - r0 + 0.5 * np.diff(r)),  # midpoints
-                 (stage[inner], 1 + spans[inner] + within[inner], np.flatnonzero(inner),
-                  r[:-1][inner] - r0[inner])]  # gridpoints inside a stage
-    speed_at = [(stage, within, count + 1 + np.arange(count), r[:-1] - r0 + 0.5 * np.diff(r)),
-                (stage[inner], spans[inner] + within[inner] - 1, np.flatnonzero(inner),
-                 r[:-1][inner] - r0[inner])]
-    width_t = 2 + int(2 * spans.max() - 1) if count else 1
-    width_v = int(2 * spans.max() - 1) if count else 0
-    rows = [np.zeros((last + 1, 2 * n * width_t + width_v)) for _ in range(3)]
-    joint = np.arange(n)
-    for st, slot, point, d in torque_at:
-        st, slot, point = (np.broadcast_to(x, np.shape(point)) for x in (st, slot, point))
-        d = np.broadcast_to(d, point.shape)[:, None]
-        above = (2 * slot * n)[:, None] + joint
+    h = np.diff(grid.r)[:, None]
+    middle = count + 1 + np.arange(count)
+    columns: tuple[list, list, list] = ([], [], [])
+    for point, d in ((np.arange(count), 0.0), (np.arange(1, count + 1), h), (middle, 0.5 * h)):
         ka, kb = a[point] + 2.0 * d * b[point], b[point]
-        for out, upper, lower in zip(rows, (ka, kb, c_up[point]), (-ka, -kb, -c_low[point]),
+        for out, upper, lower in zip(columns, (ka, kb, c_up[point]), (-ka, -kb, -c_low[point]),
                                      strict=True):
-            out[st[:, None], above], out[st[:, None], above + n] = upper, lower
-    for st, slot, point, d in speed_at:
-        column = 2 * n * width_t + slot
-        rows[0][st, column] = 2.0 * d / x_max[point]
-        rows[1][st, column] = 1.0 / x_max[point]
-    return rows[0], rows[1], rows[2]
+            out += [upper, lower]
+    speed = (h / x_max[middle, None], 1.0 / x_max[middle, None], np.zeros((count, 1)))
+    return tuple(np.vstack([np.hstack([*cols, extra]), np.zeros((1, 6 * a.shape[1] + 1))])
+                 for cols, extra in zip(columns, speed, strict=True))

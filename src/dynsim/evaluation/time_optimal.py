@@ -5,11 +5,11 @@ of a fixed joint path q(r), r ∈ [0, 1]: q̇ = q′ṙ and q̈ = q′r̈ + q″
 x = ṙ² the joint torques are τ = a u + b x + c + v √x, with a = M q′ (+ rotor inertia),
 b = M q″ + C(q, q′)q′ (+ rotor inertia), c = g(q) + Coulomb friction and v = G²B q′
 (viscous friction), all from dynsim's batched dynamics (hand path), and the speed limits
-are x <= (q̇_max/|q′|)². TOPP-RA (:mod:`dynsim.evaluation._reachability`, its two passes
-compiled, the same answer as toppra's seidel solver on the same rows) finds the fastest x(r) on the
-motion's own samples of the segment, with r̈ constant between gridpoints, so each interval
-takes 2Δr / (ṙ_i + ṙ_i+1) (an interval under 1e-3 of the mean, as a quintic profile's first
-and last are, shares the r̈ of its neighbour: see :func:`dynsim.evaluation._topp.stages`);
+are x <= (q̇_max/|q′|)². TOPP-RA (:mod:`dynsim.evaluation._reachability`: its two passes
+compiled; toppra's seidel solver gives the same answer on the same rows) finds the fastest
+x(r) on the motion's own samples of the segment, with r̈ constant between gridpoints, so
+each interval takes 2Δr / (ṙ_i + ṙ_i+1) (a quintic profile's first and last intervals,
+~3e-4 of the mean, included: toppra found no traversal there, these passes do);
 every limit is held at both sides of every gridpoint and at every interval's midpoint
 (see :mod:`dynsim.evaluation._topp` for the discretisation, the exact treatment of
 viscous friction by a Newton fixed point, and the tightening that catches anything the
