@@ -42,19 +42,29 @@ def test_a_double_integrator_gets_its_bang_bang_profile(x_max):
     np.testing.assert_allclose(x, exact, rtol=1e-12, atol=1e-12)
 
 
-def _random_problem(rng, stages: int, rows: int):
-    """Rows a u + b x + c <= 1 that rest (u = 0, x = 0) satisfies, with speed bounds."""
+def _random_problem(rng, stages: int, rows: int, least: float = 0.0):
+    """Rows a u + b x + c <= 1 that rest (u = 0, x = 0) satisfies, with speed bounds.
+
+    ``least`` > 0: the middle third of the stages must move, x >= least, by their bounds on
+    x in one half and by a row without u (−x/least + 2 <= 1) in the other.
+    """
     a = rng.normal(size=(stages + 1, rows))
     b = rng.normal(scale=0.3, size=(stages + 1, rows))
     c = rng.uniform(-0.5, 0.8, size=(stages + 1, rows))
     a[:, 0], b[:, 0], c[:, 0] = 0.0, rng.uniform(0.01, 0.1, stages + 1), 0.0  # x <= 1/b
     bound = np.column_stack([np.zeros(stages + 1), rng.uniform(5.0, 50.0, stages + 1)])
+    if least:
+        third = stages // 3
+        bound[third:stages // 2, 0] = least
+        a[stages // 2:2 * third, 1], b[stages // 2:2 * third, 1] = 0.0, -1.0 / least
+        c[stages // 2:2 * third, 1] = 2.0
     r = np.r_[0.0, np.cumsum(rng.uniform(0.5, 1.5, stages))]
     return a, b, c, bound, r / r[-1]
 
 
-def _largest_x(a, b, c, bound, r, k: int) -> float:
-    """max x_k over every admissible profile from rest to rest (HiGHS, variables x then u)."""
+def _largest_x(a, b, c, bound, r, k: int, sign: float = 1.0) -> float:
+    """max x_k (``sign`` −1: min) over every admissible profile from rest to rest (HiGHS,
+    variables x then u)."""
     count = len(r) - 1
     spans = np.diff(r)
     rows, rhs = [], []
@@ -70,18 +80,18 @@ def _largest_x(a, b, c, bound, r, k: int) -> float:
     x_bounds = list(zip(bound[:, 0], bound[:, 1], strict=True))
     x_bounds[0] = x_bounds[-1] = (0.0, 0.0)
     cost = np.zeros(2 * count + 1)
-    cost[k] = -1.0
+    cost[k] = -sign
     result = linprog(cost, A_ub=np.array(rows), b_ub=rhs, A_eq=equal, b_eq=np.zeros(count),
                      bounds=x_bounds + [(-_reachability.U_BOUND, _reachability.U_BOUND)] * count,
                      method="highs")
     assert result.status == 0
-    return -result.fun
+    return -sign * result.fun
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_the_profile_is_the_largest_admissible_at_every_gridpoint(seed):
+@pytest.mark.parametrize(("seed", "least"), [(0, 0.0), (1, 0.0), (2, 0.0), (3, 0.02)])
+def test_the_profile_is_the_largest_admissible_at_every_gridpoint(seed, least):
     rng = np.random.default_rng(seed)
-    a, b, c, bound, r = _random_problem(rng, stages=24, rows=8)
+    a, b, c, bound, r = _random_problem(rng, stages=24, rows=8, least=least)
     x = parameterize(a, b, c, bound, r)
     largest = np.array([_largest_x(a, b, c, bound, r, k) for k in range(len(r))])
     assert largest.max() > 0.3  # the rows leave room to move
@@ -91,6 +101,10 @@ def test_the_profile_is_the_largest_admissible_at_every_gridpoint(seed):
     values = a[:-1] * u[:, None] + b[:-1] * x[:-1, None] + c[:-1]
     assert values.max() <= 1.0 + 1e-12
     assert np.all(x <= bound[:, 1] + 1e-12)
+    if least:  # the stages that must move do, at x no lower than needed
+        smallest = np.array([_largest_x(a, b, c, bound, r, k, sign=-1.0) for k in range(len(r))])
+        assert smallest[8:16].min() >= least * (1 - 1e-9)
+        assert np.all(x >= smallest - 1e-12)
 
 
 def test_the_last_stages_rows_are_not_read():
@@ -102,15 +116,30 @@ def test_the_last_stages_rows_are_not_read():
 
 
 def test_a_stage_that_cannot_be_held_or_left_towards_rest_makes_it_fail():
-    rng = np.random.default_rng(4)
-    a, b, c, bound, r = _random_problem(rng, stages=10, rows=5)
+    r = np.linspace(0.0, 1.0, 11)
+    a, b, c, bound = _double_integrator(r, 4.0, 1e3)
     assert parameterize(a, b, c, bound, r) is not None
-    empty = [v.copy() for v in (a, b, c)]
-    empty[0][4, 1], empty[1][4, 1], empty[2][4, 1] = 0.0, 0.0, 1.5  # 1.5 <= 1 at stage 4
-    assert parameterize(*empty, bound, r) is None
+    held = [np.column_stack([v, np.zeros(len(r))]) for v in (a, b, c)]
+    held[2][4, -1] = 1.5  # 0 u + 0 x + 1.5 <= 1 at stage 4: no (u, x) holds it
+    assert parameterize(*held, bound, r) is None
     # a stage where u >= 1 at any x cannot be left towards rest at the next gridpoint
     a[-2], b[-2], c[-2] = -1.0, 0.0, 2.0  # −u + 2 <= 1
     assert parameterize(a, b, c, bound, r) is None
+
+
+def test_an_arm_that_must_stop_on_the_way_stops_there():
+    r = np.linspace(0.0, 1.0, 41)
+    a, b, c, bound = _double_integrator(r, 4.0, 1e3)
+    bound[13, 1] = 0.0  # x <= 0 at r = 0.325
+    exact = np.minimum.reduce([8 * r, 8 * np.abs(r - r[13]), 8 * (1 - r)])
+    np.testing.assert_allclose(parameterize(a, b, c, bound, r), exact, rtol=1e-12, atol=1e-12)
+
+
+def test_any_float_input_is_solved_in_double_precision():
+    rng = np.random.default_rng(8)
+    a, b, c, bound, r = (v.astype(np.float32) for v in _random_problem(rng, stages=30, rows=6))
+    doubles = [v.astype(float) for v in (a, b, c, bound, r)]
+    np.testing.assert_array_equal(parameterize(a, b, c, bound, r), parameterize(*doubles))
 
 
 def test_rows_without_u_bound_x():

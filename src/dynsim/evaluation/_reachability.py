@@ -23,9 +23,8 @@ like toppra's Seidel solver's, and the two agree to rounding.
 
 Unlike toppra, the forward pass does not take each x_{i+1} 1e-8 lower as a guard against
 rounding (that costs up to 1e-8 per stage and makes the next stage's u lower than the one
-solved for); an x_i that its controllable set holds only to rounding takes the upper end
-of its u range, and a stage that is not admissible beyond rounding is retried with x_i
-reduced, as toppra does.
+solved for), nor retry a stage with x_i reduced: an x_i in K_i is admissible by
+construction (see :func:`_forward`), so every row holds to rounding.
 
 Why not toppra itself: its passes are a Python loop over the stages around a Cython LP,
 ~18 µs a stage (20 ms of a UR5 evaluation's ~95 ms); these take ~1 µs a stage. toppra stays
@@ -45,15 +44,6 @@ A_TINY = 1e-10
 #: Newton steps allowed for one end of a controllable set (a few are used).
 MAX_STEPS = 60
 
-#: Largest excess of the lower end of a forward stage's u range over its upper end that is
-#: taken as rounding, relative to 1 + |upper end| [-].
-ROUNDING = 1e-12
-
-#: Retries of a forward stage that is not admissible at x_i, each with x_i reduced by
-#: ``max(REDUCE_ABS, REDUCE_REL·x_i)`` [1/s², -] (toppra's ``MAX_TRIES`` and reduction).
-MAX_TRIES = 10
-REDUCE_ABS, REDUCE_REL = 1e-8, 1e-3
-
 
 def _compiled(function):
     """``function`` compiled by numba, cached on disk where a cache folder can be written."""
@@ -68,8 +58,7 @@ def _compiled(function):
 def _u_range(a, b, c, x, two_delta, lo_next, hi_next):
     """The admissible u at x: (L, dL/dx, U, dU/dx), from a stage's rows and the next set.
 
-    ``two_delta`` = 2Δ_i, or 0 at a stage without a next set (the lines of x + 2Δu are
-    then left out).
+    ``two_delta`` = 2Δ_i > 0; the next set [lo_next, hi_next] bounds x + 2Δ_i u.
     """
     low, low_slope, high, high_slope = -U_BOUND, 0.0, U_BOUND, 0.0
     for j in range(a.shape[0]):
@@ -82,13 +71,12 @@ def _u_range(a, b, c, x, two_delta, lo_next, hi_next):
                     high, high_slope = value, slope
             elif value > low:
                 low, low_slope = value, slope
-    if two_delta > 0.0:
-        value = (hi_next - x) / two_delta
-        if value < high:
-            high, high_slope = value, -1.0 / two_delta
-        value = (lo_next - x) / two_delta
-        if value > low:
-            low, low_slope = value, -1.0 / two_delta
+    value = (hi_next - x) / two_delta
+    if value < high:
+        high, high_slope = value, -1.0 / two_delta
+    value = (lo_next - x) / two_delta
+    if value > low:
+        low, low_slope = value, -1.0 / two_delta
     return low, low_slope, high, high_slope
 
 
@@ -159,29 +147,16 @@ def _controllable_sets(a, b, c, x_bound, r):
 def _forward(a, b, c, sets, r):
     """The x at every gridpoint, (S+1,): the largest admissible u at each stage from x_0 = 0.
 
-    An x_i that K_i holds only to rounding takes the upper end of its u range even where
-    that is below the lower end by :data:`ROUNDING` or less (a row then exceeds 1 by
-    rounding); beyond that the stage is retried with x_i reduced, :data:`MAX_TRIES` times,
-    then NaN from there on.
+    Each x_i lies in K_i (clipped into it), where the backward pass found the u range of
+    stage i non-empty at both ends; the gap L − U being convex, it is non-empty between
+    them too (to rounding), so the upper end U(x_i) is admissible.
     """
     last = len(r) - 1
-    xs = np.full(last + 1, np.nan)
-    xs[0] = 0.0
+    xs = np.zeros(last + 1)
     for i in range(last):
         two_delta = 2.0 * (r[i + 1] - r[i])
-        x = xs[i]
-        admissible = False
-        for _ in range(MAX_TRIES + 1):
-            low, _ls, high, _hs = _u_range(a[i], b[i], c[i], x, two_delta,
-                                           sets[i + 1, 0], sets[i + 1, 1])
-            if low <= high + ROUNDING * (1.0 + abs(high)):
-                admissible = True
-                break
-            x = max(x - REDUCE_ABS, (1.0 - REDUCE_REL) * x)
-        if not admissible:
-            return xs
-        xs[i] = x
-        xs[i + 1] = min(sets[i + 1, 1], max(sets[i + 1, 0], x + two_delta * high))
+        high = _u_range(a[i], b[i], c[i], xs[i], two_delta, sets[i + 1, 0], sets[i + 1, 1])[2]
+        xs[i + 1] = min(sets[i + 1, 1], max(sets[i + 1, 0], xs[i] + two_delta * high))
     return xs
 
 
@@ -209,7 +184,4 @@ def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarra
     """
     a, b, c, x_bound, r = (np.ascontiguousarray(v, dtype=float) for v in (a, b, c, x_bound, r))
     sets = _controllable_sets(a, b, c, x_bound, r)
-    if np.isnan(sets).any():
-        return None
-    xs = _forward(a, b, c, sets, r)
-    return None if np.isnan(xs).any() else xs
+    return None if np.isnan(sets).any() else _forward(a, b, c, sets, r)
