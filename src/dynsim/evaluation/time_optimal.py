@@ -226,32 +226,33 @@ def _sides(grid: PathGrid, output: np.ndarray):
     return point, side, src, flag
 
 
-def _interval_labels(robot: Robot, sol: Retimed) -> tuple[np.ndarray, list[str]]:
-    """Per interval, the worst ratio (N,) and the label of its limit ("<joint> torque")."""
+def _interval_limits(sol: Retimed) -> tuple[np.ndarray, np.ndarray]:
+    """Per interval, the worst ratio (N,) and its limit (N,): k·n + joint, k 0 torque, 1 speed."""
     both = np.stack([sol.torque_ratio.max(axis=0), sol.speed_ratio.max(axis=0)])  # (2, N, n)
     flat = both.transpose(1, 0, 2).reshape(len(sol.u), -1)
-    best = np.argmax(flat, axis=1)
-    n = len(robot.joint_names)
-    labels = [f"{robot.joint_names[b % n]} {('torque', 'speed')[b // n]}" for b in best]
-    return flat[np.arange(len(best)), best], labels
+    limit = np.argmax(flat, axis=1)
+    return flat[np.arange(len(limit)), limit], limit
 
 
 def _binding(robot: Robot, solutions: list[Retimed]) -> str | None:
-    """The limit active over most of the moving time, or None if none is."""
-    time: dict[str, float] = {}
+    """The limit active over most of the moving time ("<joint> torque|speed"), or None."""
+    n = len(robot.joint_names)
+    time = np.zeros(2 * n)
     for sol in solutions:
-        worst, labels = _interval_labels(robot, sol)
-        for w, label, dt in zip(worst, labels, sol.durations, strict=True):
-            if w >= 1.0 - ACTIVE_TOL:
-                time[label] = time.get(label, 0.0) + float(dt)
-    return max(time, key=time.get) if time else None
+        worst, limit = _interval_limits(sol)
+        active = worst >= 1.0 - ACTIVE_TOL
+        time += np.bincount(limit[active], weights=sol.durations[active], minlength=2 * n)
+    if not time.any():
+        return None
+    longest = int(np.argmax(time))
+    return f"{robot.joint_names[longest % n]} {('torque', 'speed')[longest // n]}"
 
 
 def _active_share(robot: Robot, solutions: list[Retimed]) -> float:
     """Share of the moving time in intervals with a limit active to :data:`ACTIVE_TOL`."""
     active = total = 0.0
     for sol in solutions:
-        worst, _ = _interval_labels(robot, sol)
+        worst, _ = _interval_limits(sol)
         dt = sol.durations
         active += float(dt[worst >= 1.0 - ACTIVE_TOL].sum())
         total += float(dt.sum())
