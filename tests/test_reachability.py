@@ -62,9 +62,9 @@ def _random_problem(rng, stages: int, rows: int, least: float = 0.0):
     return a, b, c, bound, r / r[-1]
 
 
-def _largest_x(a, b, c, bound, r, k: int, sign: float = 1.0) -> float:
-    """max x_k (``sign`` −1: min) over every admissible profile from rest to rest (HiGHS,
-    variables x then u)."""
+def _largest_x(a, b, c, bound, r, k: int, sign: float = 1.0, from_rest: bool = True) -> float:
+    """max x_k (``sign`` −1: min) over every admissible profile from rest (or, with
+    ``from_rest`` False, from any x_0 within its bounds) to rest (HiGHS, variables x then u)."""
     count = len(r) - 1
     spans = np.diff(r)
     rows, rhs = [], []
@@ -78,7 +78,9 @@ def _largest_x(a, b, c, bound, r, k: int, sign: float = 1.0) -> float:
     for i in range(count):
         equal[i, i], equal[i, i + 1], equal[i, count + 1 + i] = -1.0, 1.0, -2 * spans[i]
     x_bounds = list(zip(bound[:, 0], bound[:, 1], strict=True))
-    x_bounds[0] = x_bounds[-1] = (0.0, 0.0)
+    x_bounds[-1] = (0.0, 0.0)
+    if from_rest:
+        x_bounds[0] = (0.0, 0.0)
     cost = np.zeros(2 * count + 1)
     cost[k] = -sign
     result = linprog(cost, A_ub=np.array(rows), b_ub=rhs, A_eq=equal, b_eq=np.zeros(count),
@@ -105,6 +107,30 @@ def test_the_profile_is_the_largest_admissible_at_every_gridpoint(seed, least):
         smallest = np.array([_largest_x(a, b, c, bound, r, k, sign=-1.0) for k in range(len(r))])
         assert smallest[8:16].min() >= least * (1 - 1e-9)
         assert np.all(x >= smallest - 1e-12)
+
+
+@pytest.mark.parametrize(("seed", "least"), [(0, 0.0), (3, 0.5)])
+def test_the_controllable_sets_are_the_x_from_which_rest_can_be_reached(seed, least):
+    """K_i = [min, max] of x_i over the profiles from stage i that end at rest (HiGHS)."""
+    rng = np.random.default_rng(seed)
+    a, b, c, bound, r = _random_problem(rng, stages=24, rows=8, least=least)
+    sets = _reachability._controllable_sets(a, b, c, bound, r)
+    for i in range(len(r) - 1):
+        tail = (a[i:], b[i:], c[i:], bound[i:], r[i:])
+        low, high = (_largest_x(*tail, 0, sign, from_rest=False) for sign in (-1.0, 1.0))
+        np.testing.assert_allclose(sets[i], [low, high], rtol=1e-9, atol=1e-12)
+    if least:
+        assert sets[:8, 0].max() > 0  # the stages before the moving ones must be left moving
+
+
+def test_a_must_move_stage_out_of_reach_from_rest_makes_it_fail():
+    r = np.linspace(0.0, 1.0, 21)
+    a, b, c, bound = _double_integrator(r, 4.0, 1e3)
+    bound[10, 0] = 3.0  # x >= 3 at r = 1/2: reachable from rest (x <= 8 r = 4 there) ...
+    exact = np.minimum(8 * r, 8 * (1 - r))
+    np.testing.assert_allclose(parameterize(a, b, c, bound, r), exact, rtol=1e-12, atol=1e-12)
+    bound[10, 0] = 5.0  # ... x >= 5 is not (K_0 starts above 0)
+    assert parameterize(a, b, c, bound, r) is None
 
 
 def test_the_last_stages_rows_are_not_read():

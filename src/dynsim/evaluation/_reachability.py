@@ -184,4 +184,6 @@ def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarra
     """
     a, b, c, x_bound, r = (np.ascontiguousarray(v, dtype=float) for v in (a, b, c, x_bound, r))
     sets = _controllable_sets(a, b, c, x_bound, r)
-    return None if np.isnan(sets).any() else _forward(a, b, c, sets, r)
+    if np.isnan(sets).any() or sets[0, 0] > 0.0:  # rest at the start is not controllable
+        return None
+    return _forward(a, b, c, sets, r)
