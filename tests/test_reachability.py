@@ -90,7 +90,7 @@ def _largest_x(a, b, c, bound, r, k: int, sign: float = 1.0, from_rest: bool = T
     return -sign * result.fun
 
 
-@pytest.mark.parametrize(("seed", "least"), [(0, 0.0), (1, 0.0), (2, 0.0), (3, 0.02)])
+@pytest.mark.parametrize(("seed", "least"), [(0, 0.0), (1, 0.0), (2, 0.0), (3, 0.02), (3, 0.5)])
 def test_the_profile_is_the_largest_admissible_at_every_gridpoint(seed, least):
     rng = np.random.default_rng(seed)
     a, b, c, bound, r = _random_problem(rng, stages=24, rows=8, least=least)
@@ -129,7 +129,10 @@ def test_a_must_move_stage_out_of_reach_from_rest_makes_it_fail():
     bound[10, 0] = 3.0  # x >= 3 at r = 1/2: reachable from rest (x <= 8 r = 4 there) ...
     exact = np.minimum(8 * r, 8 * (1 - r))
     np.testing.assert_allclose(parameterize(a, b, c, bound, r), exact, rtol=1e-12, atol=1e-12)
-    bound[10, 0] = 5.0  # ... x >= 5 is not (K_0 starts above 0)
+    bound[10, 0] = 0.0
+    bound[2, 0] = 3.0  # x >= 3 at r = 1/10 is not (x <= 0.8 there: K_0 starts at 2.2)
+    assert parameterize(a, b, c, bound, r) is None
+    bound[2, 0], bound[0, 0] = 0.0, 0.1  # moving at the start itself
     assert parameterize(a, b, c, bound, r) is None
 
 
@@ -146,6 +149,8 @@ def test_a_stage_that_cannot_be_held_or_left_towards_rest_makes_it_fail():
     a, b, c, bound = _double_integrator(r, 4.0, 1e3)
     assert parameterize(a, b, c, bound, r) is not None
     held = [np.column_stack([v, np.zeros(len(r))]) for v in (a, b, c)]
+    held[2][4, -1] = 1.0  # 0 u + 0 x + 1 <= 1 holds, with equality
+    np.testing.assert_array_equal(parameterize(*held, bound, r), parameterize(a, b, c, bound, r))
     held[2][4, -1] = 1.5  # 0 u + 0 x + 1.5 <= 1 at stage 4: no (u, x) holds it
     assert parameterize(*held, bound, r) is None
     # a stage where u >= 1 at any x cannot be left towards rest at the next gridpoint

@@ -152,8 +152,8 @@ def _forward(a, b, c, sets, r):
     them too (to rounding), so the upper end U(x_i) is admissible.
     """
     last = len(r) - 1
-    xs = np.zeros(last + 1)
-    for i in range(last):
+    xs = np.zeros(last + 1)  # x_S = 0: at rest at the end, which K_{S−1} can reach
+    for i in range(last - 1):
         two_delta = 2.0 * (r[i + 1] - r[i])
         high = _u_range(a[i], b[i], c[i], xs[i], two_delta, sets[i + 1, 0], sets[i + 1, 1])[2]
         xs[i + 1] = min(sets[i + 1, 1], max(sets[i + 1, 0], xs[i] + two_delta * high))
