@@ -9,7 +9,8 @@ on x, and |u| <= :data:`U_BOUND`.
 
 - Backward pass: the controllable sets K_i = [lo_i, hi_i], the x_i from which an
   admissible u_i reaches K_{i+1}; K_S = {0} (at rest at the end).
-- Forward pass: from x_0 = 0 (at rest), the largest admissible u_i that stays in K_{i+1}.
+- Forward pass: from x_0 = 0 (at rest; no traversal if K_0 does not hold it), the largest
+  admissible u_i that stays in K_{i+1}.
 
 Each stage's LP has two variables. For a fixed x the admissible u form an interval
 [L(x), U(x)]: L the largest of the lower lines (rows with a < 0, and x + 2Δu >= lo_{i+1}),
@@ -27,7 +28,7 @@ solved for), nor retry a stage with x_i reduced: an x_i in K_i is admissible by
 construction (see :func:`_forward`), so every row holds to rounding.
 
 Why not toppra itself: its passes are a Python loop over the stages around a Cython LP,
-~18 µs a stage (20 ms of a UR5 evaluation's ~95 ms); these take ~1 µs a stage. toppra stays
+~18 µs a stage (20 ms of a UR5 evaluation's ~95 ms); these take under 1 µs a stage. toppra stays
 the oracle in the tests (the same rows, the same answer to 1e-9).
 """
 
