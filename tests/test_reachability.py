@@ -177,10 +177,10 @@ def test_rows_without_u_bound_x():
     r = np.linspace(0.0, 1.0, 21)
     a, b, c, bound = _double_integrator(r, 4.0, 1e3)
     a = np.column_stack([a, np.zeros(len(r))])
-    b = np.column_stack([b, np.full(len(r), 0.5)])  # 0.5 x <= 1: x <= 2
-    c = np.column_stack([c, np.zeros(len(r))])
+    b = np.column_stack([b, np.full(len(r), 0.5)])  # 0.5 x + 0.2 <= 1: x <= 1.6
+    c = np.column_stack([c, np.full(len(r), 0.2)])
     x = parameterize(a, b, c, bound, r)
-    exact = np.minimum.reduce([8 * r, 8 * (1 - r), np.full_like(r, 2.0)])
+    exact = np.minimum.reduce([8 * r, 8 * (1 - r), np.full_like(r, 1.6)])
     np.testing.assert_allclose(x, exact, rtol=1e-12, atol=1e-12)
 
 
