@@ -1,0 +1,99 @@
+"""Contracts of path following where its fallbacks act: a sample failing between knots that
+converged, a caller's tolerance finer than a sample's distance from the workspace, a joint
+swinging faster than the finest knots.
+
+The oracles: the joint path that made the poses; a joint limit exceeded by a known angle
+about the flange's own axis (the best IK within the limits misses by exactly that angle);
+the tolerance the caller gave.
+"""
+
+import copy
+
+import numpy as np
+import pytest
+
+from dynsim.errors import UnreachableError
+from dynsim.motion.follow import FINE_KNOT_SPACING_S, follow_path, path_branches
+from dynsim.serial import ik
+from dynsim.serial.kinematics import joint_frames
+
+Q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 0.5])
+
+
+def _without_closed_form(robot):
+    numerical = copy.copy(robot)
+    numerical.__dict__["closed_form"] = None
+    return numerical
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_limit_exceeded_between_knots_ends_the_path_at_that_sample(robot_by_name, closed):
+    """Joint 6 (the flange's own axis) bumps 0.15 rad up around sample 105, between the knots
+    (every 10 samples) that all lie within its limit; only sample 105 passes the limit, by
+    1.5e-4 rad. The path ends there, and the best IK within the limits (joint 6 on its
+    limit) misses that pose by exactly the excess, a rotation about the flange's z."""
+    robot = robot_by_name("ur5")
+    t = np.linspace(0.0, 1.0, 200)
+    q = np.tile(Q0, (len(t), 1))
+    q[:, 5] += 0.15 * np.exp(-((np.arange(len(t)) - 105) / 2.0) ** 2)
+    lower, upper = robot.lower_limits.copy(), robot.upper_limits.copy()
+    lower[5], upper[5] = Q0[5] - 1.0, Q0[5] + 0.999 * 0.15  # no copy a turn away fits
+    assert np.flatnonzero(q[:, 5] > upper[5]).tolist() == [105]
+    limited = robot.with_limits(lower=lower, upper=upper)
+    arm = limited if closed else _without_closed_form(limited)
+    poses = robot.forward_kinematics(q)
+    with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
+        follow_path(arm, poses, t, seed=Q0, max_branches=1)
+    assert err.value.time == t[105]
+    np.testing.assert_array_equal(err.value.pose, poses[105])
+    assert err.value.orientation_error == pytest.approx(q[105, 5] - upper[5], rel=1e-6)
+    assert err.value.position_error < 1e-12
+
+
+def _stretched_path(robot, count=51):
+    """A UR5 joint line ending with its elbow straight (q3 = 0: the edge of its reach), and
+    the unit vector from the shoulder joint to the wrist there (outward at the edge)."""
+    qa = np.array([0.3, -1.2, 0.3, -0.8, 1.2, 0.4])
+    qb = np.array([0.6, -1.0, 0.0, -0.5, 0.9, 0.9])
+    s = np.linspace(0.0, 1.0, count)
+    q = qa + s[:, None] * (qb - qa)
+    frames = joint_frames(robot.chain, qb)
+    out = frames[3, :3, 3] - frames[1, :3, 3]
+    return q, s, out / np.linalg.norm(out)
+
+
+def test_the_tolerance_given_decides_whether_a_closed_form_sample_is_a_solution(robot_by_name):
+    """The last pose pushed 1.5e-13 m beyond the edge of the reach: within the closed form's
+    slack, so its branch reaches it to about that, which the default tolerance accepts and
+    tol = 1e-13 refuses, at that sample (polishing cannot bring an unreachable pose in)."""
+    robot = robot_by_name("ur5")
+    q, t, out = _stretched_path(robot)
+    poses = robot.forward_kinematics(q)
+    poses[-1, :3, 3] += 1.5e-13 * out
+    branches = list(path_branches(robot, poses, t, seed=q[0]))
+    assert branches
+    for b in branches:
+        error = ik.pose_error(robot.forward_kinematics(b), poses)
+        assert ik.converged(error, ik.TOLERANCE).all()  # within the default 1e-10 too
+    np.testing.assert_allclose(branches[0][:-1], q[:-1], atol=1e-9)
+    with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
+        next(path_branches(robot, poses, t, seed=q[0], tol=1e-13))
+    assert err.value.time == t[-1]
+    np.testing.assert_array_equal(err.value.pose, poses[-1])
+    assert max(err.value.position_error, err.value.orientation_error) >= 1e-13
+
+
+def test_a_joint_swinging_between_the_finest_knots_is_still_followed(robot_by_name):
+    """Joint 6 swings ±1.5 rad at 50 Hz, sampled every 1 ms: every knot, even the finest
+    (every FINE_KNOT_SPACING_S), falls on a zero crossing, so interpolated knots miss the
+    samples by up to 1.5 rad. Finer knots are not tried; each sample's IK from the knots
+    still lands on the joint path that made the poses."""
+    robot = _without_closed_form(robot_by_name("ur5"))
+    t = np.arange(61) * 1e-3
+    q = np.tile(Q0, (len(t), 1))
+    q[:, 5] += 1.5 * np.sin(2 * np.pi * 50.0 * t)
+    assert FINE_KNOT_SPACING_S == pytest.approx(0.01)  # half a period: knots on the zeros
+    poses = robot.forward_kinematics(q)
+    for spacing in (FINE_KNOT_SPACING_S, 0.05):
+        np.testing.assert_allclose(follow_path(robot, poses, t, seed=Q0, knot_spacing=spacing),
+                                   q, atol=1e-9)
