@@ -123,6 +123,25 @@ def test_a_path_through_the_wrist_singularity_keeps_its_branch(robot_by_name, na
         np.testing.assert_allclose(follow_path(arm, poses, t, seed=q[0]), q, atol=1e-9)
 
 
+@pytest.mark.parametrize(("name", "qa", "qb"), [
+    ("ur5", [0.3, -1.2, 0.3, -0.8, 1.2, 0.4], [0.6, -1.0, -0.3, -0.5, 0.9, 0.9]),
+    ("ur10", [0.3, -1.2, 0.3, -0.8, 1.2, 0.4], [0.6, -1.0, -0.3, -0.5, 0.9, 0.9]),
+    ("puma560", [0.3, 0.5, -1.2237, 0.4, 0.8, 0.4], [0.6, 0.7, -1.8237, 0.9, 0.5, 0.9]),
+])
+def test_a_path_through_the_straight_elbow_moves_on_to_the_other_elbow_branch(robot_by_name,
+                                                                               name, qa, qb):
+    """The elbow passes through straight (UR: q3 = 0; PUMA: q3 = −1.52), where elbow up and
+    elbow down meet: the joint path that made the poses moves on smoothly to the other
+    elbow branch, and each follower keeps it (the nearest solution to the previous sample
+    would bounce back onto the branch it came from, reversing the elbow's rate)."""
+    robot = robot_by_name(name)
+    q, t = _joint_line(np.array(qa), qb)
+    assert np.linalg.svd(robot.jacobian(q), compute_uv=False)[:, -1].min() < 5e-4
+    poses = robot.forward_kinematics(q)
+    for arm in (robot, _without_closed_form(robot)):
+        np.testing.assert_allclose(follow_path(arm, poses, t, seed=q[0]), q, atol=1e-9)
+
+
 def test_an_unlimited_joint_turns_as_far_as_the_path_goes(robot_by_name):
     # Kinova's sixth joint has no stop: turned by 20 rad, it reads 20 rad more at the end
     robot = robot_by_name("kinova_gen2")

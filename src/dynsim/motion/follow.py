@@ -62,7 +62,8 @@ def path_branches(robot: Robot, poses: np.ndarray, t: np.ndarray, seed=None,
 
     An arm with a closed form (:attr:`~dynsim.serial.robot.Robot.closed_form`) solves every
     branch at every sample at once; a branch is followed by taking at each sample the
-    solution nearest the one before (angles modulo 2π, then unwrapped to stay continuous),
+    solution nearest the one before extrapolated by its last step (angles modulo 2π, then
+    unwrapped to stay continuous),
     and it ends where no solution is left or a joint leaves its limits.
 
     Any other arm carries all branches together through knots every :data:`KNOT_SPACING_S`,
@@ -150,7 +151,9 @@ def _continue_branch(branches: np.ndarray, start: np.ndarray, lower: np.ndarray,
     """The continuous joint path (m, n), m <= T, from ``start`` through closed-form branches.
 
     ``branches`` (T, k, n) are every solution of every sample (NaN where none). The path
-    takes at each sample the solution nearest the previous one (angles modulo 2π); it keeps
+    takes at each sample the solution nearest the previous one extrapolated by its last
+    step (angles modulo 2π: where two branches meet, as at a straight elbow, the one the
+    path moves on along, not the one it would bounce back on); it keeps
     one branch index while that is the nearest, so the work is a few array passes plus one
     per change of index (a singularity crossed). It stops before the first sample with no
     solution within :data:`MAX_KNOT_DEVIATION` of the previous one (its branch met the
@@ -166,10 +169,12 @@ def _continue_branch(branches: np.ndarray, start: np.ndarray, lower: np.ndarray,
 
     labels = np.empty(count, dtype=int)
     labels[0] = int(np.argmin(gap(branches[0], start)))
-    k, end = 0, count
+    k, end, before = 0, count, start  # before: the path's sample before sample k
     while k < count - 1:
         own = labels[k]
-        dist = gap(branches[k + 1:], branches[k:-1, own, None, :])  # (T−k−1, k)
+        path = branches[k:-1, own]  # samples k … T−2 on this index, each extrapolated by
+        ahead = path + wrap_angle(path - np.vstack([before, path[:-1]]))  # its last step
+        dist = gap(branches[k + 1:], ahead[:, None, :])  # (T−k−1, k)
         nearest = dist.argmin(axis=1)
         change = np.flatnonzero(nearest != own)
         if not len(change):
@@ -182,7 +187,7 @@ def _continue_branch(branches: np.ndarray, start: np.ndarray, lower: np.ndarray,
         if jump > MAX_KNOT_DEVIATION or not np.isfinite(dist[change[0], other]):
             end = j  # the branch ends at sample j: nothing near is left (a workspace edge)
             break
-        labels[j], k = other, j
+        labels[j], k, before = other, j, branches[j - 1, own]
     raw = branches[np.arange(end), labels[:end]]
     missing = np.isnan(raw).any(axis=1)  # the branch's solution vanished, none other near
     raw = raw[:int(np.argmax(missing))] if missing.any() else raw
