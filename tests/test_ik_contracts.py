@@ -212,6 +212,48 @@ def test_targets_on_a_singularity_are_solved_from_guesses_near_them(ur5_problem)
     assert res.converged(ik.TOLERANCE).all()
 
 
+def _with_smallest_singular_value(robot, q, joint, lo, hi, sigma):
+    """``q`` with ``joint`` moved within [lo, hi] until J's smallest singular value is
+    ``sigma`` (bisection; it is below sigma at lo, above at hi)."""
+    def smallest(x):
+        moved = q.copy()
+        moved[joint] = x
+        return np.linalg.svd(robot.jacobian(moved), compute_uv=False)[-1], moved
+
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if smallest(mid)[0] < sigma else (lo, mid)
+    return smallest(0.5 * (lo + hi))[1]
+
+
+@pytest.mark.parametrize(("name", "joint", "lo", "hi"), [
+    ("ur5", 4, 0.0, 0.01),                  # six joints: the wrist near q5 = 0
+    ("so100", 2, -2.8588378, -2.8488),      # five joints (n < 6): the elbow near straight
+])
+def test_a_step_near_a_singularity_still_descends(robot_by_name, name, joint, lo, hi):
+    """The damped step minimises |J Δq − e|² + λ²|Δq|², so whatever λ it never increases
+    the linearised error: eᵀJΔq > 0 and |e − J Δq| < |e|, also where J's smallest singular
+    value σ lies below λ (a wrong-signed damping, JJᵀ − λ²I, would climb along that
+    direction). Here σ = 5e-5 (below the solver's λ of 1e-3·|e| = 1e-4) and the error,
+    |e| = 0.1, lies all along σ's direction."""
+    robot = robot_by_name(name)
+    q = _with_smallest_singular_value(robot, robot.mid_range + 0.2 if name == "so100" else
+                                      np.array([0.3, -1.2, 1.4, -0.8, 0.0, 0.4]),
+                                      joint, lo, hi, 5e-5)
+    jac = robot.jacobian(q)
+    u, sigma, _ = np.linalg.svd(jac)
+    assert sigma[-1] == pytest.approx(5e-5, rel=1e-6)
+    e = 0.1 * u[:, len(sigma) - 1]
+    pose = robot.forward_kinematics(q)
+    angle = np.linalg.norm(e[3:])
+    target = transform(rot_axis(e[3:] / angle, angle) @ pose[:3, :3], pose[:3, 3] + e[:3])
+    np.testing.assert_allclose(ik.pose_error(pose, target), e, atol=1e-15)
+    step = ik.solve(robot.chain, target[None], q[None], max_iter=1).q[0] - q
+    assert np.abs(step).max() > 0.1  # a long step along the weak direction
+    assert e @ jac @ step > 0.0
+    assert np.linalg.norm(e - jac @ step) < np.linalg.norm(e)
+
+
 def test_redundancy_is_pulled_toward_rest_along_the_self_motion(robot_by_name):
     """A redundant arm's solution keeps less of its offset from ``rest`` in the null space of J
     than the same solve pulled toward its own guesses; ``rest`` defaults to the guesses."""
