@@ -72,6 +72,29 @@ def test_stepping_sample_by_sample_follows_the_same_law(handover, outcomes, monk
     assert len(rest) and np.all(q[rest] == q[rest - 1])
 
 
+def test_a_window_is_halved_at_most_splits_times(handover, outcomes, monkeypatch):
+    """Where Picard never settles, each segment's window is tried whole, then halved SPLITS
+    times (widths 1, 1/2, …, 2^−SPLITS of the segment's r), and only the narrowest are
+    stepped through: 2^(SPLITS+1) − 1 windows per segment."""
+    robot, path = handover
+    start = next(s for s, q in zip(*outcomes, strict=True) if not isinstance(q, UnreachableError))
+    monkeypatch.setattr(redundant, "ITERATIONS", 1)  # no window settles
+    monkeypatch.setattr(redundant, "SPLITS", 2)
+    tried, window = [], redundant._window
+
+    def recording(robot, drive, r0, r1, here, start):
+        tried.append(r1 - r0)
+        return window(robot, drive, r0, r1, here, start)
+
+    monkeypatch.setattr(redundant, "_window", recording)
+    redundant.integrate_redundant(robot, path, start)
+    moving = sum(1 for k in range(len(path.drives))
+                 if np.any((path.segment == k) & ~path.at_rest))
+    widths, counts = np.unique(np.round(tried, 12), return_counts=True)
+    np.testing.assert_array_equal(widths, [0.25, 0.5, 1.0])
+    np.testing.assert_array_equal(counts, [4 * moving, 2 * moving, moving])
+
+
 def test_the_tolerance_given_is_the_one_the_samples_are_put_onto_their_poses_to(handover,
                                                                              outcomes,
                                                                              monkeypatch):
