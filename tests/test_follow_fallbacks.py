@@ -12,10 +12,13 @@ import copy
 import numpy as np
 import pytest
 
+import dynsim
 from dynsim.errors import UnreachableError
+from dynsim.motion.cartesian import cartesian_path
 from dynsim.motion.follow import FINE_KNOT_SPACING_S, follow_path, path_branches
 from dynsim.serial import ik
 from dynsim.serial.kinematics import joint_frames
+from dynsim.spatial import transform
 
 Q0 = np.array([0.3, -1.2, 1.4, -0.8, 1.2, 0.5])
 
@@ -97,3 +100,28 @@ def test_a_joint_swinging_between_the_finest_knots_is_still_followed(robot_by_na
     for spacing in (FINE_KNOT_SPACING_S, 0.05):
         np.testing.assert_allclose(follow_path(robot, poses, t, seed=Q0, knot_spacing=spacing),
                                    q, atol=1e-9)
+
+
+def test_when_every_start_fails_at_one_knot_the_best_attempt_is_reported(robot_by_name):
+    """From sample 100 on the poses are out of reach (at the shoulder, pointing up, inside
+    the reach sphere): every start of the knot follower fails at that knot. The error
+    reported is the best attempt there (least position + rotation error) of those each
+    start gives when it is followed alone."""
+    robot = _without_closed_form(robot_by_name("ur5"))
+    task = dynsim.load_task("one_way")
+    path = cartesian_path(task).in_frame(task.base_for("ur5"))
+    poses = path.poses.copy()
+    poses[100:] = transform(np.eye(3), [0.0, 0.0, 0.05])
+    alone = []
+    for start in robot.ik_solutions(poses[0]):
+        with pytest.raises(UnreachableError) as err:
+            follow_path(robot, poses, path.t, seed=start, max_branches=1)
+        alone.append((err.value.position_error + err.value.orientation_error, err.value))
+    assert len(alone) == 8 and len({e.time for _, e in alone}) == 1
+    with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
+        follow_path(robot, poses, path.t)
+    best = min(alone, key=lambda a: a[0])[1]
+    assert max(e for e, _ in alone) > 1.2 * min(e for e, _ in alone)  # the choice matters
+    assert err.value.time == best.time
+    assert (err.value.position_error, err.value.orientation_error) == (
+        best.position_error, best.orientation_error)

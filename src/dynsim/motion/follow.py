@@ -291,7 +291,8 @@ def _carry(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray, t
 
     Returns:
         (knot indices (K,), joint vectors (K, starts, n), which starts carried through,
-        (time, pose, result, index) of the last failure or None).
+        (time, pose, result, index) of the last failure or None: the index of the best
+        attempt at that knot, the least position + rotation error).
     """
     knots = _grid(t, spacing)
     qk = np.empty((len(knots), len(starts), robot.dof))
