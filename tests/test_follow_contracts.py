@@ -133,13 +133,17 @@ def test_a_path_through_the_straight_elbow_moves_on_to_the_other_elbow_branch(ro
     """The elbow passes through straight (UR: q3 = 0; PUMA: q3 = −1.52), where elbow up and
     elbow down meet: the joint path that made the poses moves on smoothly to the other
     elbow branch, and each follower keeps it (the nearest solution to the previous sample
-    would bounce back onto the branch it came from, reversing the elbow's rate)."""
+    would bounce back onto the branch it came from, reversing the elbow's rate). Also with
+    six samples, 0.12 rad apart (under MAX_KNOT_DEVIATION, though two of them are not)."""
     robot = robot_by_name(name)
     q, t = _joint_line(np.array(qa), qb)
     assert np.linalg.svd(robot.jacobian(q), compute_uv=False)[:, -1].min() < 5e-4
-    poses = robot.forward_kinematics(q)
+    coarse, tc = _joint_line(np.array(qa), qb, count=6)
+    assert 0.5 * MAX_KNOT_DEVIATION < np.abs(np.diff(coarse, axis=0)).max() < MAX_KNOT_DEVIATION
     for arm in (robot, _without_closed_form(robot)):
-        np.testing.assert_allclose(follow_path(arm, poses, t, seed=q[0]), q, atol=1e-9)
+        for path, times in ((q, t), (coarse, tc)):
+            np.testing.assert_allclose(follow_path(arm, robot.forward_kinematics(path), times,
+                                                   seed=path[0]), path, atol=1e-9)
 
 
 def test_an_unlimited_joint_turns_as_far_as_the_path_goes(robot_by_name):
