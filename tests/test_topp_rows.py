@@ -1,0 +1,344 @@
+"""_topp's parts against their contracts, each computed independently of the code's formulas.
+
+- The stage rows (``a u + b x_s + c <= 1``) of a grid with merged stages, on the PUMA 560
+  with its drive model, gravity and payload: at any (u, x_s) of each stage they take the
+  values ±τ/τ_max of every check sample of that stage (full inverse dynamics at q̇ = q′ṙ,
+  q̈ = q′u + q″x, x = ṙ² on the stage's line in r), and x/x_max of every speed sample; at
+  the two ends both the torque at rest (friction off) and the one just after the start or
+  before the arrival (friction on).
+- ``retime``: None when the arm cannot be held at rest at an end; the fallback levels in
+  order; a solve that stops inside the segment counts as failed; at most MAX_SOLVES solves;
+  the tightening count; the same answer in any torque unit.
+- ``stages``: the merging rule on random grids; ``path_grids``: the gridpoints of a planned
+  multi-segment motion and the Taylor start of a later segment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import dynsim
+from dynsim.errors import ConvergenceError, ShapeError
+from dynsim.evaluation import _topp
+from dynsim.evaluation.time_optimal import _active_share
+from dynsim.serial.robot import Robot
+
+#: the path: q0 + D r + W sin(π r), every joint moving (q′ away from 0 at both ends)
+STEP = np.array([0.4, -0.3, 0.3, 0.5, 0.4, 0.6])  # [rad]
+WAVE = np.array([0.05, 0.04, -0.05, 0.1, -0.1, 0.1])  # [rad]
+
+
+def _grid(q0: np.ndarray) -> _topp.PathGrid:
+    """Uniform gridpoints with two clusters of short intervals (merged by ``stages``): four
+    of 1e-6 after r = 1/2 (a stage of five intervals) and one after r = 3/4 (of two)."""
+    r = np.unique(np.r_[np.linspace(0.0, 1.0, 41), 0.5 + 1e-6 * np.arange(1, 5), 0.75 + 1e-6])
+    q = q0 + r[:, None] * STEP + np.sin(np.pi * r)[:, None] * WAVE
+    dq = STEP + np.pi * np.cos(np.pi * r)[:, None] * WAVE
+    d2q = -np.pi**2 * np.sin(np.pi * r)[:, None] * WAVE
+    index = np.arange(len(r))
+    return _topp.PathGrid(0, r, q, dq, d2q, index, index, 0)
+
+
+@pytest.fixture(scope="module")
+def puma(robot_by_name):
+    robot = robot_by_name("puma560")
+    motion = dynsim.plan(robot, dynsim.load_task("default"))  # its gravity and payload
+    assert robot.has_drive_model and motion.payload is not None
+    return robot, motion, _grid(motion.q[0])
+
+
+def _torque(robot, motion, q, qd, qdd):
+    return robot.inverse_dynamics(q, qd, qdd, gravity=motion.gravity, payload=motion.payload,
+                                   motor=True)
+
+
+def _just_moving(robot, motion, q, dq, qdd):
+    """The torque as q̇ = q′ṙ → 0⁺ (Coulomb friction on): Richardson's limit of ṙ, 2ṙ."""
+    rd = 1e-8 / np.abs(dq).min()
+    return (2 * _torque(robot, motion, q, dq * rd, qdd)
+            - _torque(robot, motion, q, dq * 2 * rd, qdd))
+
+
+def test_stage_rows_are_the_check_samples_limit_ratios(puma):
+    robot, motion, grid = puma
+    rng = np.random.default_rng(7)
+    count, n = len(grid.r) - 1, robot.dof
+    kept = _topp.stages(grid.r)
+    spans = np.diff(kept)
+    assert spans.max() == 5 and 2 in spans  # merged stages of five and of two intervals
+    # a stage-wise linear x(r) from rest to rest, and each stage's u
+    x_kept = np.r_[0.0, rng.uniform(0.5, 3.0, len(kept) - 2), 0.0]
+    u_kept = np.diff(x_kept) / (2 * np.diff(grid.r[kept]))
+    x = np.interp(grid.r, grid.r[kept], x_kept)
+    dyn = _topp.PathDynamics(robot, motion, True, 1.0)
+    (co,) = dyn.coefficients([grid])
+    # viscous friction tangent at this x (exact there), any limits per point
+    friction = _topp.linearised(co.v, np.sqrt(_topp.points_x(x)))
+    limit = robot.effort_limits * rng.uniform(0.5, 1.5, (2 * count + 1, n))
+    x_max = rng.uniform(1.0, 4.0, 2 * count + 1)
+    a, b, c = _topp._stage_rows(grid, co, friction, limit, x_max, kept)
+    u_last = 1.7  # the last stage has one gridpoint, its rows hold for any u
+    # every check sample: (stage, point, x there, u) with points as in PathGrid.points
+    q, dq, d2q = grid.points()
+    xs = _topp.points_x(x)
+    samples = []
+    for s in range(len(kept)):
+        lo, hi = kept[s], kept[min(s + 1, len(kept) - 1)]
+        u = u_kept[s] if s < len(kept) - 1 else u_last
+        samples += [(s, p, u, "torque") for p in range(lo, hi + 1)]
+        samples += [(s, count + 1 + i, u, kind) for i in range(lo, hi) for kind in
+                    ("torque", "speed")]
+        samples += [(s, p, u, "speed") for p in range(lo + 1, hi)]
+    for s in range(len(kept)):
+        u = u_kept[s] if s < len(kept) - 1 else u_last
+        values = a[s] * u + b[s] * x_kept[s] + c[s]
+        expected = []
+        for _, p, uu, kind in (t for t in samples if t[0] == s):
+            if kind == "speed":
+                expected.append(xs[p] / x_max[p])
+                continue
+            rd = np.sqrt(xs[p])
+            tau = _torque(robot, motion, q[p], dq[p] * rd, dq[p] * uu + d2q[p] * xs[p])
+            if p in (0, count):  # at rest: friction off; just after or before: on
+                moving = _just_moving(robot, motion, q[p], dq[p], dq[p] * uu)
+                upper, lower = np.maximum(tau, moving), np.minimum(tau, moving)
+            else:
+                upper = lower = tau
+            expected += list(upper / limit[p]) + list(-lower / limit[p])
+        expected += [0.0] * (len(values) - len(expected))  # the rows other stages need
+        np.testing.assert_allclose(np.sort(values), np.sort(expected), rtol=0, atol=1e-12,
+                                   err_msg=f"stage {s}")
+
+
+def test_no_traversal_when_the_arm_cannot_be_held_at_rest_at_an_end(puma):
+    """Coulomb friction against gravity: moving, the shoulder needs less torque than at
+    rest at the arrival. A limit between the two is held on the way but not at rest."""
+    robot, motion, grid = puma
+    count = len(grid.r) - 1
+    q, dq, _ = grid.points()
+    at_rest = _torque(robot, motion, grid.q[[0, count]], 0.0, 0.0)
+    moving = _just_moving(robot, motion, q, dq, 0.0)
+    held = np.maximum(np.abs(at_rest[0]), np.abs(moving).max(axis=0))
+    j = 1
+    assert abs(at_rest[1, j]) > 1.1 * held[j]  # the design of the path
+    for scale, traversable in ((0.5 * (abs(at_rest[1, j]) + held[j]), False),
+                               (1.05 * abs(at_rest[1, j]), True)):
+        limits = robot.effort_limits.copy()
+        limits[j] = scale
+        weak = robot.with_limits(effort_limits=limits)
+        dyn = _topp.PathDynamics(weak, motion, True, 1.0)
+        sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+        assert (sol is not None) == traversable
+
+
+def _scaled(robot: Robot, s: float) -> Robot:
+    """The same arm with every mass, inertia, drive friction and torque limit times s."""
+    ch = robot.chain
+    chain = replace(ch, masses=s * ch.masses, inertias=s * ch.inertias, armature=s * ch.armature,
+                    viscous=s * ch.viscous, coulomb=s * ch.coulomb,
+                    effort_limits=s * ch.effort_limits)
+    return Robot(chain, robot.urdf_path, robot.tool_frame, tool=robot.tool, reach_m=robot.reach_m)
+
+
+def test_the_timing_does_not_depend_on_the_torque_unit(puma):
+    """Every torque times 1000 (mN·m instead of N·m, the payload left out): the same x, in
+    the same number of friction iterations (the fixed point's tolerance is relative)."""
+    robot, motion, grid = puma
+    bare = replace(motion, payload=None)
+    results = []
+    for arm in (robot, _scaled(robot, 1e3)):
+        dyn = _topp.PathDynamics(arm, bare, True, 1.0)
+        results.append(_topp.retime(grid, dyn.coefficients([grid])[0], dyn))
+    one, milli = results
+    assert one.friction_iterations > 2  # the viscous friction takes a few Newton steps
+    assert milli.friction_iterations == one.friction_iterations
+    np.testing.assert_allclose(milli.x, one.x, rtol=1e-9)
+    np.testing.assert_allclose(milli.viscous, 1e3 * one.viscous, rtol=1e-9, atol=1e-9)
+
+
+# -- retime's solve loop, on the UR5's last joint alone (see test_topp_optimality) ---------
+
+@pytest.fixture(scope="module")
+def turn(robot_by_name):
+    """The UR5 turning its last joint by 0.2 rad without gravity, on 40 uniform intervals,
+    its torque limit that of 10 rad/s² (the speed limit out of reach, as in
+    test_topp_optimality: a double integrator)."""
+    ur5 = robot_by_name("ur5")
+    motion = replace(dynsim.plan(ur5, dynsim.load_task("default")), gravity=np.zeros(3),
+                     payload=None)
+    limits = ur5.effort_limits.copy()
+    limits[-1] = 10.0 * ur5.mass_matrix(motion.q[0])[-1, -1]
+    robot = ur5.with_limits(effort_limits=limits)
+    r = np.linspace(0.0, 1.0, 41)
+    step = np.zeros(robot.dof)
+    step[-1] = 0.2
+    q = motion.q[0] + r[:, None] * step
+    index = np.arange(len(r))
+    grid = _topp.PathGrid(0, r, q, np.tile(step, (len(r), 1)), np.zeros_like(q), index, index, 0)
+    dyn = _topp.PathDynamics(robot, motion, False, 1.0)
+    return grid, dyn, dyn.coefficients([grid])[0], motion
+
+
+def _recording(monkeypatch, fail):
+    """Replace _topp._solve by one that records its min_span and lets ``fail`` alter it."""
+    calls, solve = [], _topp._solve
+
+    def recorded(grid, co, friction, torque, speed, dq, min_span):
+        calls.append(min_span)
+        return fail(min_span, solve(grid, co, friction, torque, speed, dq, min_span))
+
+    monkeypatch.setattr(_topp, "_solve", recorded)
+    return calls
+
+
+def test_the_fallback_levels_are_tried_in_order_and_kept(monkeypatch, puma):
+    """Levels below the third fail: each solve (the friction iterations) uses the third."""
+    robot, motion, grid = puma
+    spans = _topp.MIN_SPANS
+    calls = _recording(monkeypatch, lambda span, got: None if span < spans[2] else got)
+    dyn = _topp.PathDynamics(robot, motion, True, 1.0)
+    sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    assert sol.friction_iterations > 1
+    assert calls == [spans[0], spans[1]] + [spans[2]] * sol.friction_iterations
+
+
+@pytest.mark.parametrize("where", [1, -2])
+def test_a_solve_that_stops_inside_the_segment_counts_as_failed(monkeypatch, turn, where):
+    """x = 0 at a gridpoint inside the segment is no traversal: the next level is tried."""
+    grid, dyn, co, _ = turn
+
+    def stall(span, got):
+        if span == _topp.MIN_SPANS[0]:
+            got[0][where] = 0.0
+        return got
+
+    calls = _recording(monkeypatch, stall)
+    sol = _topp.retime(grid, co, dyn)
+    assert calls == list(_topp.MIN_SPANS[:2]) and np.all(sol.x[1:-1] > 0)
+
+
+def test_no_traversal_at_any_level_raises(monkeypatch, turn):
+    grid, dyn, co, _ = turn
+    calls = _recording(monkeypatch, lambda span, got: None)
+    with pytest.raises(ConvergenceError, match="TOPP-RA found no traversal") as err:
+        _topp.retime(grid, co, dyn)
+    assert calls == list(_topp.MIN_SPANS) and err.value.iterations == 1
+    assert str(err.value).startswith("ur5: segment 0: ") and "(solve 1)" in str(err.value)
+
+
+class _Failing(_topp.PathDynamics):
+    """A check stricter on each call (every ratio × 1.5^call) for its first ``times``."""
+
+    def __init__(self, *args, times: int) -> None:
+        super().__init__(*args)
+        self.times, self.calls = times, 0
+
+    def ratios(self, grid, x, u, backend="hand"):
+        self.calls += 1
+        torque, speed = super().ratios(grid, x, u, backend)
+        factor = 1.5**self.calls if self.calls <= self.times else 1.0
+        return torque * factor, speed * factor
+
+
+def test_the_tightenings_are_counted(turn):
+    grid, plain, co, motion = turn
+    dyn = _Failing(plain.robot, motion, False, 1.0, times=3)
+    sol = _topp.retime(grid, co, dyn)
+    assert (sol.tightenings, dyn.calls, sol.friction_iterations) == (3, 4, 1)
+    assert sol.torque_ratio.max() <= 1 + 1e-9  # the last check passed as it was
+
+
+def test_at_most_max_solves(turn):
+    grid, plain, co, motion = turn
+    dyn = _Failing(plain.robot, motion, False, 1.0, times=10**6)
+    with pytest.raises(ConvergenceError, match="did not settle in 40 TOPP-RA solves") as err:
+        _topp.retime(grid, co, dyn)
+    assert dyn.calls == _topp.MAX_SOLVES == err.value.iterations == 40
+    assert str(err.value).startswith("ur5: segment 0: the time-optimal timing")
+
+
+def test_an_interval_where_no_limit_is_active_is_not_counted(turn):
+    """Three equal intervals of the double integrator: full acceleration, coasting (u = 0,
+    no torque), full braking; the coasting interval takes h/ṙ and each other 2h/ṙ, so a
+    limit is active over 4/5 of the time."""
+    start, dyn, _, _ = turn
+    r = np.linspace(0.0, 1.0, 4)
+    step = start.dq[0]
+    q = start.q[0] + r[:, None] * step
+    index = np.arange(4)
+    grid = _topp.PathGrid(0, r, q, np.tile(step, (4, 1)), np.zeros_like(q), index, index, 0)
+    sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    assert sol.u[1] == pytest.approx(0.0, abs=1e-6 * abs(sol.u[0]))
+    assert _active_share(dyn.robot, [sol]) == pytest.approx(0.8, rel=1e-6)
+
+
+# -- stages and path_grids ------------------------------------------------------------------
+
+def test_stages_merge_exactly_the_intervals_shorter_than_min_span_of_the_mean():
+    """On random grids over any range of r: every stage spans at least min_span × the mean
+    interval, and every gridpoint dropped would begin a shorter one or end one too close to
+    the end; the ends are always kept."""
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        n = int(rng.integers(2, 12))
+        r = np.cumsum(np.r_[rng.uniform(-5, 5), rng.exponential(1.0, n) ** 3])
+        min_span = float(rng.uniform(0.05, 1.5))
+        least = min_span * np.mean(np.diff(r))
+        kept = _topp.stages(r, min_span)
+        assert kept[0] == 0 and kept[-1] == n and np.all(np.diff(kept) > 0)
+        inner = kept[1:-1]
+        assert np.all(np.diff(r[kept[:-1]]) >= least) and np.all(r[-1] - r[inner] >= least)
+        for k in sorted(set(range(1, n)) - set(kept)):
+            before = r[kept[kept < k][-1]]
+            assert r[k] - before < least or r[-1] - r[k] < least, (r, min_span, kept, k)
+
+
+@pytest.fixture(scope="module")
+def planned(robot_by_name):
+    """The UR5 over waypoints 0, 1, 2 of the default task, dwelling 0.1 s at 1."""
+    ur5, task = robot_by_name("ur5"), dynsim.load_task("default")
+    job = replace(task, waypoints=task.waypoints[:3], dwell=np.array([0.0, 0.1, 0.0]))
+    return dynsim.plan(ur5, job)
+
+
+def test_path_grids_are_each_segment_s_samples_from_rest_to_rest(planned):
+    """r from 0 to 1 strictly increasing (a phase switch's two samples are one gridpoint),
+    each sample on its gridpoint with its q; r = 0 of a later segment is the sample before
+    its first (where the arm rests, the same q)."""
+    grids = _topp.path_grids(planned)
+    assert [g.segment for g in grids] == [0, 1]
+    for g in grids:
+        own = np.flatnonzero(planned.segment == g.segment)
+        np.testing.assert_array_equal(g.samples, own)
+        assert g.r[0] == 0.0 and g.r[-1] == 1.0 and np.all(np.diff(g.r) > _topp.SAME_R)
+        assert len(np.unique(np.round(planned.r[own], 12))) == len(g.r) - (g.segment > 0)
+        np.testing.assert_allclose(g.r[g.point], planned.r[own], rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(g.q[g.point], planned.q[own])
+        assert g.start == (own[0] if g.segment == 0 else own[0] - 1)
+        np.testing.assert_array_equal(g.q[0], planned.q[g.start])
+        assert planned.r[g.start] == (0.0 if g.segment == 0 else 1.0)
+
+
+def test_a_later_segment_starts_with_the_first_order_taylor_step_back_to_rest(planned):
+    """With q′(r) = A + 2Br + 3Cr² (a cubic path, q‴ = 6C) on every sample, q′ at r = 0 of a
+    segment whose first sample is at r₁ is the Taylor step q′(r₁) − r₁q″(r₁) = A − 3Cr₁²
+    (Lagrange's remainder), and q″ there is q″(r₁)."""
+    n = planned.q.shape[1]
+    A, B, C = (np.linspace(0.5, 1.5, n) * k for k in (1.0, -0.7, 2.3))
+    r = planned.r[:, None]
+    cubic = replace(planned, dq_dr=A + 2 * B * r + 3 * C * r**2, d2q_dr2=2 * B + 6 * C * r)
+    later = _topp.path_grids(cubic)[1]
+    r1 = planned.r[later.samples[0]]
+    assert r1 > 1e-6
+    np.testing.assert_allclose(later.dq[0], A - 3 * C * r1**2, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(later.d2q[0], 2 * B + 6 * C * r1, rtol=1e-12)
+
+
+def test_a_motion_without_path_derivatives_is_refused(planned):
+    with pytest.raises(ShapeError) as err:
+        _topp.path_grids(replace(planned, dq_dr=None))
+    assert str(err.value) == ("ur5: the motion carries no path derivatives (plan it with "
+                              "dynsim.plan)")
