@@ -3,6 +3,7 @@
 Run from anywhere with the project's interpreter::
 
     python tools/mutation.py [--modules GLOB ...] [--max-mutants N] [--jobs N] [--seed S]
+                             [--recheck]
 
 Each module is mutated on its own, in a scratch copy of the checkout
 (``build/mutation/<module>/``: ``src``, ``tests``, ``robots``), against only the test files
@@ -12,6 +13,12 @@ mutated function, in a process forked from a warmed-up fork server (no state lef
 the stats run). The report gives the score per module and every surviving mutant
 (``file:line`` and the diff). The scratch copy stays, so ``cd build/mutation/<module> &&
 mutmut browse`` (or ``mutmut show NAME``) can inspect a run afterwards.
+
+``--recheck`` runs every survivor again with plain pytest, all the module's test files
+and nothing selected (see :func:`recheck`): mutmut runs a mutant only against the tests
+that *called* the mutated function during its statistics run, so a test that reads a
+module-scoped fixture computed by an earlier test is never run against it. A survivor
+that fails there is killed; the report gives the score both ways.
 
 String mutants are made only as ``"XX...XX"`` (see :data:`DISABLED`). A run with
 ``--max-mutants N`` tests a seeded random sample of N mutants per module; the others count
@@ -97,7 +104,10 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = Path("src") / "dynsim"
 SCRATCH = ROOT / "build" / "mutation"
 #: Statuses that count as caught; everything tested and not caught is a survivor.
-CAUGHT = ("killed", "timeout", "caught by type check")
+CAUGHT = ("killed", "timeout", "caught by type check", "killed on re-check",
+          "timeout on re-check")
+#: Statuses mutmut alone counts as caught (the score before the re-check).
+CAUGHT_BY_MUTMUT = CAUGHT[:3]
 
 
 @dataclass
@@ -131,6 +141,17 @@ class ModuleResult:
         """Caught / tested, in [0, 1] (None if nothing was tested)."""
         caught = sum(self.counts[s] for s in CAUGHT)
         return caught / self.tested if self.tested else None
+
+    @property
+    def mutmut_score(self) -> float | None:
+        """Caught by mutmut alone / tested (as :attr:`score` without the re-check)."""
+        caught = sum(self.counts[s] for s in CAUGHT_BY_MUTMUT)
+        return caught / self.tested if self.tested else None
+
+    @property
+    def rechecked(self) -> int:
+        """Survivors of mutmut caught by the re-check."""
+        return self.counts["killed on re-check"] + self.counts["timeout on re-check"]
 
 
 def modules_to_run(patterns: list[str] | None) -> dict[str, list[str]]:
@@ -219,7 +240,7 @@ def _mutmut() -> str:
 
 
 def run_module(module: str, tests: list[str], max_mutants: int | None, jobs: int,
-               seed: int, verbose: bool) -> ModuleResult:
+               seed: int, verbose: bool, recheck_survivors: bool = False) -> ModuleResult:
     """Mutate ``module``, run its tests against each mutant, and collect the verdicts."""
     result = ModuleResult(module, tests)
     if not tests:
@@ -241,11 +262,55 @@ def run_module(module: str, tests: list[str], max_mutants: int | None, jobs: int
         proc = subprocess.run([_mutmut(), "run", "--max-children", str(jobs), *chosen], cwd=work,
                               env=env, stdout=None if verbose else out, stderr=subprocess.STDOUT,
                               check=False)
-    result.seconds = time.perf_counter() - start
     if proc.returncode != 0:
         result.error = f"mutmut exited {proc.returncode}; see {log.relative_to(ROOT)}"
     collect(work, module, result)
+    if recheck_survivors and not result.error:
+        recheck(work, result)
+    result.seconds = time.perf_counter() - start
     return result
+
+
+def _pytest(mutants: Path, tests: list[str], mutant: str, timeout: float | None
+            ) -> int | None:
+    """Exit status of plain pytest on ``tests`` with ``mutant`` switched on (None: timeout)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env.update(PYTHONPATH=str(mutants / "src"), MUTANT_UNDER_TEST=mutant, MPLBACKEND="Agg")
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+    try:
+        return subprocess.run(cmd, cwd=mutants, env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=timeout, check=False).returncode
+    except subprocess.TimeoutExpired:
+        return None
+
+
+def recheck(work: Path, result: ModuleResult) -> None:
+    """Run every survivor of ``result`` with plain pytest on all of its test files.
+
+    In ``work/mutants`` (mutmut's copy, every mutant behind ``MUTANT_UNDER_TEST``) with the
+    tests of the scratch copy: the unmutated code must pass first (else ``result.error``);
+    a survivor that fails is ``killed on re-check``, one that runs longer than ten times
+    the unmutated tests (and 60 s) ``timeout on re-check``.
+    """
+    mutants = work / "mutants"
+    shutil.rmtree(mutants / "tests", ignore_errors=True)
+    shutil.copytree(work / "tests", mutants / "tests",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    start = time.perf_counter()
+    if _pytest(mutants, result.tests, "", None) != 0:
+        result.error = "the tests fail on the unmutated copy; no re-check"
+        return
+    limit = max(60.0, 10 * (time.perf_counter() - start))
+    kept = []
+    for status, where, name, diff in result.survivors:
+        code = _pytest(mutants, result.tests, name, limit)
+        if code == 0 or code == 5:  # passed, or no test collected: still a survivor
+            kept.append((status, where, name, diff))
+            continue
+        verdict = "timeout on re-check" if code is None else "killed on re-check"
+        result.counts[status] -= 1
+        result.counts[verdict] += 1
+    result.survivors = kept
 
 
 def collect(work: Path, module: str, result: ModuleResult) -> None:
@@ -273,16 +338,21 @@ def collect(work: Path, module: str, result: ModuleResult) -> None:
 def report(results: list[ModuleResult]) -> str:
     """The score table, then every survivor with its place and diff."""
     head = ("module", "mutants", "tested", "killed", "survived", "no tests", "timeout",
-            "score", "time")
+            "re-check", "mutmut score", "score", "time")
     rows = []
+
+    def percent(value: float | None) -> str:
+        return "-" if value is None else f"{100 * value:.1f} %"
+
     for r in results:
         if not r.counts and not r.error:
             continue  # nothing to mutate (e.g. an __init__ of imports)
-        score = "-" if r.score is None else f"{100 * r.score:.0f} %"
+        score = percent(r.score)
         rows.append((Path(r.path).relative_to(PACKAGE).as_posix(), str(sum(r.counts.values())),
                      str(r.tested), str(r.counts["killed"]), str(r.counts["survived"]),
-                     str(r.counts["no tests"]), str(r.counts["timeout"]),
-                     score if not r.error else f"{score} ({r.error})", f"{r.seconds:.0f} s"))
+                     str(r.counts["no tests"]), str(r.counts["timeout"]), str(r.rechecked),
+                     percent(r.mutmut_score), score if not r.error else f"{score} ({r.error})",
+                     f"{r.seconds:.0f} s"))
     widths = [max(len(row[i]) for row in [head, *rows]) for i in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip()
              for row in [head, tuple("-" * w for w in widths), *rows]]
@@ -304,6 +374,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1, help="mutants run in parallel (default 1)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the mutant sample")
     parser.add_argument("--verbose", action="store_true", help="show mutmut's own output")
+    parser.add_argument("--recheck", action="store_true",
+                        help="run every survivor again with plain pytest on all its test files")
     args = parser.parse_args(argv)
     if args.max_mutants is not None and args.max_mutants < 1:
         parser.error("--max-mutants: expected a positive integer")
@@ -326,7 +398,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"mutating {module} against {', '.join(Path(t).name for t in tests) or '-'} ...",
               file=sys.stderr, flush=True)
         results.append(run_module(module, tests, args.max_mutants, args.jobs, args.seed,
-                                  args.verbose))
+                                  args.verbose, args.recheck))
     print(report(results))
     return 1 if any(r.error for r in results) else 0
 
