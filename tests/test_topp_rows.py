@@ -113,6 +113,42 @@ def test_stage_rows_are_the_check_samples_limit_ratios(puma):
                                    err_msg=f"stage {s}")
 
 
+def _worst_ratio(robot, motion, grid, kept, x, stage):
+    """The largest |τ|/τ_max or |q̇|/q̇_max at the check samples of one stage of a profile
+    x (N+1,) linear in r on each stage: full inverse dynamics, both torques at the ends."""
+    count = len(grid.r) - 1
+    lo, hi = kept[stage], kept[stage + 1]
+    u = (x[hi] - x[lo]) / (2 * (grid.r[hi] - grid.r[lo]))
+    at = np.r_[lo:hi + 1, count + 1 + np.arange(lo, hi)]  # gridpoints, midpoints
+    q, dq, d2q = (v[at] for v in grid.points())
+    xs = _topp.points_x(x)[at][:, None]
+    tau = [_torque(robot, motion, q, dq * np.sqrt(xs), dq * u + d2q * xs)]
+    ends = np.isin(at, [0, count])
+    if ends.any():
+        tau.append(_just_moving(robot, motion, q[ends], dq[ends], dq[ends] * u))
+    speed = np.abs(dq) * np.sqrt(xs) / robot.velocity_limits
+    return max(max((np.abs(t) / robot.effort_limits).max() for t in tau), speed.max())
+
+
+def test_the_timing_is_tight_no_gridpoint_can_go_faster(puma):
+    """With gravity, Coriolis terms, the payload and the drive model: the retimed x holds
+    every limit, and x raised by 1e-5 at any gridpoint TOPP-RA solves on (its neighbours
+    kept, x linear in r on each stage) exceeds one at a check sample of the two stages
+    beside it: the profile is the pointwise largest feasible one, so none can be faster."""
+    robot, motion, grid = puma
+    dyn = _topp.PathDynamics(robot, motion, True, 1.0)
+    sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    kept = _topp.stages(grid.r)
+    stages = range(len(kept) - 1)
+    assert max(_worst_ratio(robot, motion, grid, kept, sol.x, s) for s in stages) <= 1.0
+    for i in range(1, len(kept) - 1):
+        x_kept = sol.x[kept].copy()
+        x_kept[i] *= 1 + 1e-5
+        x = np.interp(grid.r, grid.r[kept], x_kept)
+        worst = max(_worst_ratio(robot, motion, grid, kept, x, s) for s in (i - 1, i))
+        assert worst > 1.0, (i, worst)
+
+
 def test_no_traversal_when_the_arm_cannot_be_held_at_rest_at_an_end(puma):
     """Coulomb friction against gravity: moving, the shoulder needs less torque than at
     rest at the arrival. A limit between the two is held on the way but not at rest."""
