@@ -160,7 +160,9 @@ def test_no_traversal_when_the_arm_cannot_be_held_at_rest_at_an_end(puma):
     held = np.maximum(np.abs(at_rest[0]), np.abs(moving).max(axis=0))
     j = 1
     assert abs(at_rest[1, j]) > 1.1 * held[j]  # the design of the path
+    # a static torque within the LP's slack of the limit counts as reaching it
     for scale, traversable in ((0.5 * (abs(at_rest[1, j]) + held[j]), False),
+                               (abs(at_rest[1, j]) * (1 + 0.5 * _topp.SOLVER_SLACK), False),
                                (1.05 * abs(at_rest[1, j]), True)):
         limits = robot.effort_limits.copy()
         limits[j] = scale
@@ -266,17 +268,30 @@ def test_no_traversal_at_any_level_raises(monkeypatch, turn):
 
 
 class _Failing(_topp.PathDynamics):
-    """A check stricter on each call (every ratio × 1.5^call) for its first ``times``."""
+    """A check stricter on each call (every ratio × 1.5^call) for its first ``times``, or
+    on the first call only, scaled to a worst ratio of ``worst``."""
 
-    def __init__(self, *args, times: int) -> None:
+    def __init__(self, *args, times: int = 1, worst: float | None = None) -> None:
         super().__init__(*args)
-        self.times, self.calls = times, 0
+        self.times, self.worst, self.calls = times, worst, 0
 
     def ratios(self, grid, x, u, backend="hand"):
         self.calls += 1
         torque, speed = super().ratios(grid, x, u, backend)
         factor = 1.5**self.calls if self.calls <= self.times else 1.0
+        if self.worst is not None and self.calls == 1:
+            factor = self.worst / max(torque.max(), speed.max())
         return torque * factor, speed * factor
+
+
+@pytest.mark.parametrize(("excess", "tightenings"), [(0.5, 0), (2.0, 1)])
+def test_an_excess_within_limit_tol_is_accepted(turn, excess, tightenings):
+    """A check sample over its limit by at most LIMIT_TOL is accepted as it is; one further
+    over tightens the limits once."""
+    grid, plain, co, motion = turn
+    dyn = _Failing(plain.robot, motion, False, 1.0, worst=1 + excess * _topp.LIMIT_TOL)
+    sol = _topp.retime(grid, co, dyn)
+    assert (sol.tightenings, dyn.calls) == (tightenings, tightenings + 1)
 
 
 def test_the_tightenings_are_counted(turn):
