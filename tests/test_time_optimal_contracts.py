@@ -16,7 +16,6 @@ import pytest
 import dynsim
 from dynsim.errors import ShapeError
 from dynsim.evaluation.time_optimal import time_optimal
-from dynsim.serial.dynamics import REST_SPEED
 
 
 @pytest.fixture(scope="module")
@@ -245,68 +244,3 @@ def test_the_interval_midpoints_are_the_path_s_own(robot_by_name, task):
         np.testing.assert_allclose(d2q[hit], fine.d2q_dr2[s], rtol=0, atol=1e-5)
         hits += hit.sum()
     assert hits > 200
-
-
-
-
-@pytest.mark.parametrize("motor", [False, True])
-def test_each_stage_row_is_a_limit_ratio_at_a_check_sample(robot_by_name, motor):
-    """The LP's rows of interval i in (u_i, x_i) are |τ|/τ_max (both signs) at its three
-    check samples and (|q̇|/q̇_max)² of its midpoint, as inverse dynamics gives them from
-    q̇ = q′ṙ, q̈ = q′u + q″x: at random (u, x) without friction, and at the retimed
-    solution with the drive model (the viscous friction linearised there is exact). At the
-    ends at rest the rows also hold the rest torques, so they are at least the ratio."""
-    from dynsim.evaluation import _topp
-
-    robot, bench = robot_by_name("puma560"), dynsim.load_task("bench_top")  # with Coulomb
-    motion = dynsim.plan(robot, bench, base=bench.base_for("puma560"))
-    dyn = _topp.PathDynamics(robot, motion, motor, 1.0)
-    grid = _topp.path_grids(motion)[1]
-    (co,) = dyn.coefficients([grid])
-    count = len(grid.r) - 1
-    if motor:
-        solution = _topp.retime(grid, co, dyn)
-        x, u = solution.x[:-1], solution.u
-        friction = _topp.linearised(co.v, np.sqrt(_topp.points_x(solution.x)))
-    else:
-        rng = np.random.default_rng(7)
-        x = rng.uniform(0.5, 5.0, count)
-        u = rng.uniform(-0.2, 0.2, count) * x / np.diff(grid.r)  # x stays > 0 on the interval
-        friction = (np.zeros_like(co.v), np.zeros_like(co.v))
-    q, dq, d2q = grid.points()
-    with np.errstate(divide="ignore"):
-        x_max = np.minimum(np.min((dyn.speed / np.abs(dq)) ** 2, axis=1), _topp.X_CAP)
-    a, b, c = _topp._stage_rows(grid, co, friction, np.tile(dyn.torque, (len(q), 1)), x_max)
-    rows = a[:-1] * u[:, None] + b[:-1] * x[:, None] + c[:-1]
-    h = np.diff(grid.r)
-    samples = {"leaving": (np.arange(count), x),
-               "arriving": (np.arange(1, count + 1), x + 2 * h * u),
-               "midpoint": (count + 1 + np.arange(count), x + h * u)}
-    ratios = []  # ±τ/τ_max of every joint at each check sample: what the rows must hold
-    for point, xs in samples.values():
-        tau = dyn.torques(q[point], dq[point] * np.sqrt(xs)[:, None],
-                          dq[point] * u[:, None] + d2q[point] * xs[:, None], backend="pinocchio")
-        ratios += [tau / dyn.torque, -tau / dyn.torque]
-    ratios = np.sort(np.hstack(ratios), axis=1)
-    inner = slice(1, count - 1)  # as multisets, whatever the order of the columns
-    np.testing.assert_allclose(np.sort(rows[inner, :-1], axis=1), ratios[inner], rtol=1e-9,
-                               atol=1e-12)
-    if motor:  # at rest at both ends: the rows hold the torques at rest and just moving
-        for stage, side in ((0, "leaving"), (count - 1, "arriving")):
-            point = samples[side][0][stage]
-            moving = np.abs(dq[point])[np.abs(dq[point]) > 1e-12]
-            creep = 2 * REST_SPEED / moving.min()  # ṙ [1/s] that sets every moving joint going
-            ends = [dyn.torques(q[[point]], dq[[point]] * rd, dq[[point]] * u[stage],
-                                backend="pinocchio")[0] / dyn.torque
-                    for rd in (0.0, creep)]  # friction off, then on
-            upper, lower = np.maximum(*ends), np.minimum(*ends)
-            row_values = np.sort(rows[stage, :-1])
-            for value in (*upper, *(-lower)):
-                assert np.min(np.abs(row_values - value)) <= 1e-8, (side, value)
-    else:
-        np.testing.assert_allclose(np.sort(rows[[0, -1], :-1], axis=1), ratios[[0, -1]],
-                                   rtol=1e-9, atol=1e-12)
-    point, xs = samples["midpoint"]
-    speed_ratio = (np.abs(dq[point]) * np.sqrt(xs)[:, None] / dyn.speed).max(axis=1)
-    np.testing.assert_allclose(rows[:, -1], np.maximum(speed_ratio**2, xs / _topp.X_CAP),
-                               rtol=1e-9)

@@ -1,16 +1,16 @@
 """_topp's parts against their contracts, each computed independently of the code's formulas.
 
-- The stage rows (``a u + b x_s + c <= 1``) of a grid with merged stages, on the PUMA 560
-  with its drive model, gravity and payload: at any (u, x_s) of each stage they take the
-  values ±τ/τ_max of every check sample of that stage (full inverse dynamics at q̇ = q′ṙ,
-  q̈ = q′u + q″x, x = ṙ² on the stage's line in r), and x/x_max of every speed sample; at
-  the two ends both the torque at rest (friction off) and the one just after the start or
-  before the arrival (friction on).
-- ``retime``: None when the arm cannot be held at rest at an end; the fallback levels in
-  order; a solve that stops inside the segment counts as failed; at most MAX_SOLVES solves;
-  the tightening count; the same answer in any torque unit.
-- ``stages``: the merging rule on random grids; ``path_grids``: the gridpoints of a planned
-  multi-segment motion and the Taylor start of a later segment.
+- The stage rows (``a u + b x_i + c <= 1``) of a grid with intervals of 1e-6 among others,
+  on the PUMA 560 with its drive model, gravity and payload: at any (u, x_i) of each
+  interval they take the values ±τ/τ_max of its check samples (full inverse dynamics at
+  q̇ = q′ṙ, q̈ = q′u + q″x, x = ṙ² on the interval's line in r), and x/x_max of its
+  midpoint; at the two ends both the torque at rest (friction off) and the one just after
+  the start or before the arrival (friction on).
+- ``retime``: None when the arm cannot be held at rest at an end; a solve that stops
+  inside the segment is no traversal; at most MAX_SOLVES solves; the tightening count; the
+  same answer in any torque unit.
+- ``path_grids``: the gridpoints of a planned multi-segment motion and the Taylor start of
+  a later segment.
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ WAVE = np.array([0.05, 0.04, -0.05, 0.1, -0.1, 0.1])  # [rad]
 
 
 def _grid(q0: np.ndarray) -> _topp.PathGrid:
-    """Uniform gridpoints with two clusters of short intervals (merged by ``stages``): four
-    of 1e-6 after r = 1/2 (a stage of five intervals) and one after r = 3/4 (of two)."""
+    """Uniform gridpoints with short intervals among them: four of 1e-6 after r = 1/2 and
+    one after r = 3/4 (as short as a quintic profile's first, relative to the others)."""
     r = np.unique(np.r_[np.linspace(0.0, 1.0, 41), 0.5 + 1e-6 * np.arange(1, 5), 0.75 + 1e-6])
     q = q0 + r[:, None] * STEP + np.sin(np.pi * r)[:, None] * WAVE
     dq = STEP + np.pi * np.cos(np.pi * r)[:, None] * WAVE
@@ -66,60 +66,43 @@ def test_stage_rows_are_the_check_samples_limit_ratios(puma):
     robot, motion, grid = puma
     rng = np.random.default_rng(7)
     count, n = len(grid.r) - 1, robot.dof
-    kept = _topp.stages(grid.r)
-    spans = np.diff(kept)
-    assert spans.max() == 5 and 2 in spans  # merged stages of five and of two intervals
-    # a stage-wise linear x(r) from rest to rest, and each stage's u
-    x_kept = np.r_[0.0, rng.uniform(0.5, 3.0, len(kept) - 2), 0.0]
-    u_kept = np.diff(x_kept) / (2 * np.diff(grid.r[kept]))
-    x = np.interp(grid.r, grid.r[kept], x_kept)
+    # any x(r) from rest to rest, linear on each interval, and each interval's u
+    x = np.r_[0.0, rng.uniform(0.5, 3.0, count - 1), 0.0]
+    u_all = np.diff(x) / (2 * np.diff(grid.r))
     dyn = _topp.PathDynamics(robot, motion, True, 1.0)
     (co,) = dyn.coefficients([grid])
     # viscous friction tangent at this x (exact there), any limits per point
     friction = _topp.linearised(co.v, np.sqrt(_topp.points_x(x)))
     limit = robot.effort_limits * rng.uniform(0.5, 1.5, (2 * count + 1, n))
     x_max = rng.uniform(1.0, 4.0, 2 * count + 1)
-    a, b, c = _topp._stage_rows(grid, co, friction, limit, x_max, kept)
-    u_last = 1.7  # the last stage has one gridpoint, its rows hold for any u
-    # every check sample: (stage, point, x there, u) with points as in PathGrid.points
+    a, b, c = _topp._stage_rows(grid, co, friction, limit, x_max)
+    assert not (a[-1].any() or b[-1].any() or c[-1].any())  # x_N = 0 is set: no rows
     q, dq, d2q = grid.points()
     xs = _topp.points_x(x)
-    samples = []
-    for s in range(len(kept)):
-        lo, hi = kept[s], kept[min(s + 1, len(kept) - 1)]
-        u = u_kept[s] if s < len(kept) - 1 else u_last
-        samples += [(s, p, u, "torque") for p in range(lo, hi + 1)]
-        samples += [(s, count + 1 + i, u, kind) for i in range(lo, hi) for kind in
-                    ("torque", "speed")]
-        samples += [(s, p, u, "speed") for p in range(lo + 1, hi)]
-    for s in range(len(kept)):
-        u = u_kept[s] if s < len(kept) - 1 else u_last
-        values = a[s] * u + b[s] * x_kept[s] + c[s]
-        expected = []
-        for _, p, uu, kind in (t for t in samples if t[0] == s):
-            if kind == "speed":
-                expected.append(xs[p] / x_max[p])
-                continue
+    for s in range(count):
+        u = u_all[s]
+        values = a[s] * u + b[s] * x[s] + c[s]
+        mid = count + 1 + s
+        expected = [xs[mid] / x_max[mid]]  # the midpoint's speed
+        for p in (s, s + 1, mid):  # the interval's torque check samples
             rd = np.sqrt(xs[p])
-            tau = _torque(robot, motion, q[p], dq[p] * rd, dq[p] * uu + d2q[p] * xs[p])
+            tau = _torque(robot, motion, q[p], dq[p] * rd, dq[p] * u + d2q[p] * xs[p])
             if p in (0, count):  # at rest: friction off; just after or before: on
-                moving = _just_moving(robot, motion, q[p], dq[p], dq[p] * uu)
+                moving = _just_moving(robot, motion, q[p], dq[p], dq[p] * u)
                 upper, lower = np.maximum(tau, moving), np.minimum(tau, moving)
             else:
                 upper = lower = tau
             expected += list(upper / limit[p]) + list(-lower / limit[p])
-        expected += [0.0] * (len(values) - len(expected))  # the rows other stages need
-        np.testing.assert_allclose(np.sort(values), np.sort(expected), rtol=0, atol=1e-12,
+        np.testing.assert_allclose(np.sort(values), np.sort(expected), rtol=1e-12, atol=1e-12,
                                    err_msg=f"stage {s}")
 
 
-def _worst_ratio(robot, motion, grid, kept, x, stage):
-    """The largest |τ|/τ_max or |q̇|/q̇_max at the check samples of one stage of a profile
-    x (N+1,) linear in r on each stage: full inverse dynamics, both torques at the ends."""
+def _worst_ratio(robot, motion, grid, x, stage):
+    """The largest |τ|/τ_max or |q̇|/q̇_max at the check samples of one interval of a
+    profile x (N+1,) linear in r on each: full inverse dynamics, both torques at the ends."""
     count = len(grid.r) - 1
-    lo, hi = kept[stage], kept[stage + 1]
-    u = (x[hi] - x[lo]) / (2 * (grid.r[hi] - grid.r[lo]))
-    at = np.r_[lo:hi + 1, count + 1 + np.arange(lo, hi)]  # gridpoints, midpoints
+    u = (x[stage + 1] - x[stage]) / (2 * (grid.r[stage + 1] - grid.r[stage]))
+    at = np.r_[stage, stage + 1, count + 1 + stage]  # its gridpoints, its midpoint
     q, dq, d2q = (v[at] for v in grid.points())
     xs = _topp.points_x(x)[at][:, None]
     tau = [_torque(robot, motion, q, dq * np.sqrt(xs), dq * u + d2q * xs)]
@@ -132,20 +115,18 @@ def _worst_ratio(robot, motion, grid, kept, x, stage):
 
 def test_the_timing_is_tight_no_gridpoint_can_go_faster(puma):
     """With gravity, Coriolis terms, the payload and the drive model: the retimed x holds
-    every limit, and x raised by 1e-5 at any gridpoint TOPP-RA solves on (its neighbours
-    kept, x linear in r on each stage) exceeds one at a check sample of the two stages
-    beside it: the profile is the pointwise largest feasible one, so none can be faster."""
+    every limit, and x raised by 1e-5 at any gridpoint (its neighbours kept, x linear in r
+    on each interval) exceeds one at a check sample of the two intervals beside it: the
+    profile is the pointwise largest feasible one, so none can be faster."""
     robot, motion, grid = puma
     dyn = _topp.PathDynamics(robot, motion, True, 1.0)
     sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
-    kept = _topp.stages(grid.r)
-    stages = range(len(kept) - 1)
-    assert max(_worst_ratio(robot, motion, grid, kept, sol.x, s) for s in stages) <= 1.0
-    for i in range(1, len(kept) - 1):
-        x_kept = sol.x[kept].copy()
-        x_kept[i] *= 1 + 1e-5
-        x = np.interp(grid.r, grid.r[kept], x_kept)
-        worst = max(_worst_ratio(robot, motion, grid, kept, x, s) for s in (i - 1, i))
+    count = len(grid.r) - 1
+    assert max(_worst_ratio(robot, motion, grid, sol.x, s) for s in range(count)) <= 1.0
+    for i in range(1, count):
+        x = sol.x.copy()
+        x[i] *= 1 + 1e-5
+        worst = max(_worst_ratio(robot, motion, grid, x, s) for s in (i - 1, i))
         assert worst > 1.0, (i, worst)
 
 
@@ -221,49 +202,38 @@ def turn(robot_by_name):
 
 
 def _recording(monkeypatch, fail):
-    """Replace _topp._solve by one that records its min_span and lets ``fail`` alter it."""
+    """Replace _topp._solve by one that counts its calls and lets ``fail`` alter its result."""
     calls, solve = [], _topp._solve
 
-    def recorded(grid, co, friction, torque, speed, dq, min_span):
-        calls.append(min_span)
-        return fail(min_span, solve(grid, co, friction, torque, speed, dq, min_span))
+    def recorded(*args):
+        calls.append(1)
+        return fail(solve(*args))
 
     monkeypatch.setattr(_topp, "_solve", recorded)
     return calls
 
 
-def test_the_fallback_levels_are_tried_in_order_and_kept(monkeypatch, puma):
-    """Levels below the third fail: each solve (the friction iterations) uses the third."""
-    robot, motion, grid = puma
-    spans = _topp.MIN_SPANS
-    calls = _recording(monkeypatch, lambda span, got: None if span < spans[2] else got)
-    dyn = _topp.PathDynamics(robot, motion, True, 1.0)
-    sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
-    assert sol.friction_iterations > 1
-    assert calls == [spans[0], spans[1]] + [spans[2]] * sol.friction_iterations
-
-
 @pytest.mark.parametrize("where", [1, -2])
-def test_a_solve_that_stops_inside_the_segment_counts_as_failed(monkeypatch, turn, where):
-    """x = 0 at a gridpoint inside the segment is no traversal: the next level is tried."""
+def test_a_solve_that_stops_inside_the_segment_is_no_traversal(monkeypatch, turn, where):
+    """x = 0 at a gridpoint inside the segment would take forever there: an error."""
     grid, dyn, co, _ = turn
 
-    def stall(span, got):
-        if span == _topp.MIN_SPANS[0]:
-            got[0][where] = 0.0
+    def stall(got):
+        got[0][where] = 0.0
         return got
 
     calls = _recording(monkeypatch, stall)
-    sol = _topp.retime(grid, co, dyn)
-    assert calls == list(_topp.MIN_SPANS[:2]) and np.all(sol.x[1:-1] > 0)
+    with pytest.raises(ConvergenceError, match="TOPP-RA found no traversal"):
+        _topp.retime(grid, co, dyn)
+    assert len(calls) == 1
 
 
-def test_no_traversal_at_any_level_raises(monkeypatch, turn):
+def test_no_traversal_raises(monkeypatch, turn):
     grid, dyn, co, _ = turn
-    calls = _recording(monkeypatch, lambda span, got: None)
+    calls = _recording(monkeypatch, lambda got: None)
     with pytest.raises(ConvergenceError, match="TOPP-RA found no traversal") as err:
         _topp.retime(grid, co, dyn)
-    assert calls == list(_topp.MIN_SPANS) and err.value.iterations == 1
+    assert len(calls) == 1 and err.value.iterations == 1
     assert str(err.value).startswith("ur5: segment 0: ") and "(solve 1)" in str(err.value)
 
 
@@ -326,26 +296,7 @@ def test_an_interval_where_no_limit_is_active_is_not_counted(turn):
     assert _active_share(dyn.robot, [sol]) == pytest.approx(0.8, rel=1e-6)
 
 
-# -- stages and path_grids ------------------------------------------------------------------
-
-def test_stages_merge_exactly_the_intervals_shorter_than_min_span_of_the_mean():
-    """On random grids over any range of r: every stage spans at least min_span × the mean
-    interval, and every gridpoint dropped would begin a shorter one or end one too close to
-    the end; the ends are always kept."""
-    rng = np.random.default_rng(3)
-    for _ in range(300):
-        n = int(rng.integers(2, 12))
-        r = np.cumsum(np.r_[rng.uniform(-5, 5), rng.exponential(1.0, n) ** 3])
-        min_span = float(rng.uniform(0.05, 1.5))
-        least = min_span * np.mean(np.diff(r))
-        kept = _topp.stages(r, min_span)
-        assert kept[0] == 0 and kept[-1] == n and np.all(np.diff(kept) > 0)
-        inner = kept[1:-1]
-        assert np.all(np.diff(r[kept[:-1]]) >= least) and np.all(r[-1] - r[inner] >= least)
-        for k in sorted(set(range(1, n)) - set(kept)):
-            before = r[kept[kept < k][-1]]
-            assert r[k] - before < least or r[-1] - r[k] < least, (r, min_span, kept, k)
-
+# -- path_grids ------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
 def planned(robot_by_name):
