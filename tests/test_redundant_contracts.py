@@ -17,7 +17,7 @@ import dynsim
 from dynsim.errors import UnreachableError
 from dynsim.motion import redundant
 from dynsim.motion.cartesian import cartesian_path
-from dynsim.spatial import pose_to_matrix
+from dynsim.spatial import pose_to_matrix, rot_axis, transform
 
 
 @pytest.fixture(scope="module")
@@ -204,3 +204,25 @@ def test_leaving_the_workspace_raises_without_numerical_warnings(robot_by_name):
         warnings.simplefilter("error")
         with pytest.raises(UnreachableError, match="leaves the reachable workspace"):
             redundant.follow_redundant(robot_by_name("xarm7"), path)
+
+
+def test_of_the_samples_still_off_their_poses_the_first_that_stays_off_is_reported(handover,
+                                                                                  outcomes):
+    """Two poses of the first segment moved off the path: sample 27's turned 0.5 rad and
+    shifted 0.4 m (reachable, but the minimum-norm Newton steps need all NEWTON_STEPS = 6 of
+    them: 2e-7 off after five), sample 54's to the base (out of reach, inside the reach
+    sphere). Both still miss after five steps; the error names sample 54, the one that
+    cannot be reached, not the first of those still being corrected."""
+    robot, path = handover
+    start = next(s for s, q in zip(*outcomes, strict=True) if not isinstance(q, UnreachableError))
+    assert redundant.NEWTON_STEPS == 6
+    poses = path.poses.copy()
+    axis = np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])
+    poses[27] = poses[27] @ transform(rot_axis(axis, 0.5), [0.4, 0.0, 0.0])
+    poses[54] = pose_to_matrix([0.0, 0.0, -0.3], [np.pi, 0.0, 0.0])
+    assert path.segment[27] == path.segment[54] == 0 and not path.at_rest[[27, 54]].any()
+    with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
+        redundant.integrate_redundant(robot, replace(path, poses=poses), start)
+    assert err.value.time == path.t[54]
+    np.testing.assert_array_equal(err.value.pose, poses[54])
+    assert err.value.position_error > 1e-6
