@@ -226,3 +226,20 @@ def test_of_the_samples_still_off_their_poses_the_first_that_stays_off_is_report
     assert err.value.time == path.t[54]
     np.testing.assert_array_equal(err.value.pose, poses[54])
     assert err.value.position_error > 1e-6
+
+
+def test_the_tolerance_given_decides_whether_a_first_pose_has_a_start(handover, outcomes):
+    """Every joint held within 1e-9 rad of a start of the first pose, joint 4 just beside it
+    (1e-6 rad off): that pose is out of the joints' reach by less than 1e-4 but more than the
+    default tolerance. With tol = 1e-4 it has a start (the path then meets a limit at once,
+    putting the first sample onto its pose); with the default it is refused at the start."""
+    robot, path = handover
+    start = outcomes[0][0]
+    lower, upper = start - 1e-9, start + 1e-9
+    lower[3], upper[3] = start[3] + 1e-6, start[3] + 1e-6 + 1e-9
+    boxed = robot.with_limits(lower=lower, upper=upper)
+    with pytest.raises(UnreachableError, match="reaches its limit at t = 0.000 s"):
+        redundant.follow_redundant(boxed, path, seed=start, tol=1e-4)
+    with pytest.raises(UnreachableError, match="no joint vector within limits reaches") as err:
+        redundant.follow_redundant(boxed, path, seed=start)
+    assert str(err.value).endswith("at the start of the path, t = 0.000 s")
