@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from dynsim.errors import ShapeError, SpecError
-from dynsim.motion.cartesian import cartesian_path
+from dynsim.motion.cartesian import MIN_SEGMENT_STEPS, cartesian_path
 from dynsim.spatial import pose_to_matrix
 from dynsim.specs.task import Task
 
@@ -56,14 +56,18 @@ def test_the_period_is_split_into_the_fewest_equal_steps_of_at_most_5_ms(period,
 
 
 def test_a_move_shorter_than_the_period_is_one_output_step():
-    """1 mm at 100 m/s² takes 6.3 ms: at a 12 ms period, one output step (its end), split
-    into three evaluation steps, after the start."""
+    """1 mm at 100 m/s² takes 6.3 ms: at a 12 ms period, one output step (its end) after
+    the start, split into MIN_SEGMENT_STEPS equal evaluation steps (three would be 5 ms
+    or less, but a segment's samples are its time-optimal gridpoints too)."""
     end = A.copy()
     end[:3, 3] += [0.001, 0.0, 0.0]
     path = cartesian_path(task_through(A, end, accel=100.0, sample_period=0.012))
     assert 0.005 < path.duration < 0.012
     t, out = _moving_grid(path, 0)
-    assert out.tolist() == [True, False, False, True] and t[-1] == path.duration
+    assert out[0] and out[-1] and not out[1:-1].any() and t[-1] == path.duration
+    steps = np.diff(np.unique(path.t[(path.segment == 0) & ~path.at_rest]))
+    assert len(steps) >= MIN_SEGMENT_STEPS
+    assert steps.max() <= path.duration / MIN_SEGMENT_STEPS * (1 + 1e-9)
 
 
 def test_the_output_series_skips_the_switch_samples():

@@ -291,3 +291,18 @@ def test_a_quintic_start_is_timed_optimally_and_holds_every_limit(robot_by_name,
     assert best.cycle_time_s <= ev.scaled_cycle_time_s * (1 + 1e-9)
 
 
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560"])
+def test_the_minimum_cycle_time_does_not_depend_on_the_nominal_speed(robot_by_name, name):
+    """The same path at a nominal speed 125 × the default (accelerations 125² ×): each move
+    takes a few ms, but the time-optimal timing is that of the path, not of its nominal
+    profile (within the grid's first-order error: 0.04 % for the UR5, 0.23 % for the PUMA;
+    with a segment's samples at the nominal 5 ms it was 14 % and 24 % too slow)."""
+    robot, task = robot_by_name(name), dynsim.load_task("default")
+    k = 125.0
+    fast = replace(task, speed=task.speed * k, accel=task.accel * k**2,
+                   angular_speed=task.angular_speed * k, angular_accel=task.angular_accel * k**2)
+    times = [evaluate(robot, t, crosscheck=False, collisions=False).min_cycle_time_s
+             for t in (task, fast)]
+    assert times[1] == pytest.approx(times[0], rel=5e-3)

@@ -52,7 +52,8 @@ class CartesianPath:
 
     Samples are uniform within each segment and each dwell, at most
     :data:`MAX_EVALUATION_STEP` apart (the task's ``sample_period`` divided evenly until it
-    is), and include every segment end exactly and every phase switch of the velocity
+    is), at least :data:`MIN_SEGMENT_STEPS` per moving segment, and include every segment
+    end exactly and every phase switch of the velocity
     profile twice, once with each one-sided acceleration; times never decrease (they repeat
     only at a switch). ``output`` marks the samples on the task's own period.
 
@@ -287,24 +288,32 @@ def _segment_profile(task: Task, drive: Drive) -> Profile:
 MAX_EVALUATION_STEP = 0.005
 
 
+#: Fewest time steps of a moving segment, however short or fast its nominal profile: its
+#: samples are the gridpoints of its time-optimal timing too, whose error grows with their
+#: spacing in r (UR5 on the default task at 100 m/s: 5 samples a segment, 14 % too slow).
+MIN_SEGMENT_STEPS = 64
+
+
 def _evaluation_step(period: float) -> tuple[float, int]:
     """(step [s], m): the task period split into m equal steps of at most the maximum."""
     m = max(1, math.ceil(period / MAX_EVALUATION_STEP - 1e-9))
     return period / m, m
 
 
-def _steps(start: float, duration: float, period: float,
-           include_start: bool) -> tuple[Array, Array, np.ndarray]:
+def _steps(start: float, duration: float, period: float, include_start: bool,
+           least: int = 1) -> tuple[Array, Array, np.ndarray]:
     """Local and absolute times over (start, start + duration] and the output flags.
 
-    Steps of at most :data:`MAX_EVALUATION_STEP`, the task ``period`` split evenly; the
-    output samples are those at most ``period`` apart. The end is exact and always
-    output; ``include_start`` adds the start itself. A zero duration gives one sample.
+    Steps of at most :data:`MAX_EVALUATION_STEP`, the task ``period`` split evenly, and at
+    least ``least`` of them (each output period split further); the output samples are
+    those at most ``period`` apart. The end is exact and always output; ``include_start``
+    adds the start itself. A zero duration gives one sample.
     """
     if duration == 0.0:
         return np.zeros(1), np.full(1, start), np.ones(1, dtype=bool)
     step, m = _evaluation_step(period)
     n_out = max(1, math.ceil(duration / period - 1e-9))
+    m = max(m, math.ceil(least / n_out))
     n = n_out * m
     k = np.arange(0 if include_start else 1, n + 1)
     frac = k / n
@@ -317,7 +326,8 @@ def _motion(drive: Drive, profile: Profile, index: int, start: float, period: fl
 
     Twist and acceleration by the chain rule on the drive's r-derivatives.
     """
-    local, _, output = _steps(0.0, profile.duration, period, include_start)
+    local, _, output = _steps(0.0, profile.duration, period, include_start,
+                              MIN_SEGMENT_STEPS)
     side = np.zeros(len(local))
     for switch in profile.switch_times:  # the switch twice: the phase before, the one after
         at = int(np.searchsorted(local, switch))
