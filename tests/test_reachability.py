@@ -211,3 +211,18 @@ def test_toppra_gives_the_same_profile_on_the_same_rows(seed):
     x = parameterize(a, b, c, bound, r)
     assert np.all(x >= sd**2 - 1e-12)  # toppra stays below by its guard, and only by it
     np.testing.assert_allclose(x, sd**2, rtol=1e-9, atol=TOPPRA_GUARD * len(r))
+
+
+def test_rows_that_do_not_match_or_are_nan_are_refused():
+    r = np.linspace(0.0, 1.0, 11)
+    a, b, c, bound = _double_integrator(r, 4.0, 1e3)
+    with pytest.raises(ValueError, match="do not match"):
+        parameterize(np.vstack([a, a[:1]]), np.vstack([b, b[:1]]), np.vstack([c, c[:1]]),
+                     bound, r)
+    with pytest.raises(ValueError, match="do not match"):
+        parameterize(a, b[:, :1], c, bound, r)
+    for k in range(4):
+        bad = [v.copy() for v in (a, b, c, bound)]
+        bad[k][5, 0] = np.nan
+        with pytest.raises(ValueError, match="is NaN"):
+            parameterize(*bad, r)

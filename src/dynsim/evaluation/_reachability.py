@@ -182,8 +182,18 @@ def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarra
 
     Returns:
         x [1/s²], (S+1,), with x_0 = x_S = 0; None if some stage is not controllable.
+
+    Raises:
+        ValueError: the arrays' shapes do not match, or a row, bound or gridpoint is NaN
+            (a NaN row would hold at any u and x: every comparison with it is false).
     """
     a, b, c, x_bound, r = (np.ascontiguousarray(v, dtype=float) for v in (a, b, c, x_bound, r))
+    if not (a.ndim == 2 and a.shape == b.shape == c.shape
+            and len(a) == len(x_bound) == len(r) and x_bound.shape[1:] == (2,)):
+        raise ValueError(f"stage rows {a.shape}, {b.shape}, {c.shape}, x bounds "
+                         f"{x_bound.shape} and gridpoints {r.shape} do not match")
+    if any(np.isnan(v).any() for v in (a, b, c, x_bound, r)):
+        raise ValueError("a stage row, bound or gridpoint is NaN")
     sets = _controllable_sets(a, b, c, x_bound, r)
     if np.isnan(sets).any() or sets[0, 0] > 0.0:  # rest at the start is not controllable
         return None
