@@ -55,16 +55,18 @@ def test_the_period_is_split_into_the_fewest_equal_steps_of_at_most_5_ms(period,
         assert len(t) == n_out * parts + (k == 0)
 
 
-def test_a_move_shorter_than_the_period_is_one_output_step():
-    """1 mm at 100 m/s² takes 6.3 ms: at a 12 ms period, one output step (its end) after
-    the start, split into MIN_SEGMENT_STEPS equal evaluation steps (three would be 5 ms
-    or less, but a segment's samples are its time-optimal gridpoints too)."""
+@pytest.mark.parametrize(("period", "outputs"), [(0.012, 1), (0.0025, 3)])
+def test_a_short_move_has_at_least_min_segment_steps(period, outputs):
+    """1 mm at 100 m/s² takes 6.3 ms: at a 12 ms period one output step (its end) after the
+    start, at 2.5 ms three; each split into equal evaluation steps, at least
+    MIN_SEGMENT_STEPS in all (5 ms would allow one to three, but a segment's samples are
+    its time-optimal gridpoints too)."""
     end = A.copy()
     end[:3, 3] += [0.001, 0.0, 0.0]
-    path = cartesian_path(task_through(A, end, accel=100.0, sample_period=0.012))
+    path = cartesian_path(task_through(A, end, accel=100.0, sample_period=period))
     assert 0.005 < path.duration < 0.012
     t, out = _moving_grid(path, 0)
-    assert out[0] and out[-1] and not out[1:-1].any() and t[-1] == path.duration
+    assert out[0] and out.sum() == outputs + 1 and t[-1] == path.duration
     steps = np.diff(np.unique(path.t[(path.segment == 0) & ~path.at_rest]))
     assert len(steps) >= MIN_SEGMENT_STEPS
     assert steps.max() <= path.duration / MIN_SEGMENT_STEPS * (1 + 1e-9)
