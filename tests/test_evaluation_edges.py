@@ -212,3 +212,22 @@ def test_reasons_no_timing_cures_come_first(robot_by_name):
     assert kinds[0] not in SPEED_DEPENDENT
     cured = [k in SPEED_DEPENDENT for k in kinds]
     assert cured == sorted(cured)  # every uncurable reason before every speed or torque one
+
+
+def test_a_static_torque_within_the_solver_slack_of_its_limit_says_why_it_is_scaled(
+        robot_by_name):
+    """The shoulder's limit 5e-8 above its largest static torque on the path: the uniform
+    scaling still finds a (very slow) timing, TOPP-RA none (its limits are shrunk by 1e-7):
+    the cycle time is the scaled one and a warning says why (found by the review: a 300×
+    longer cycle time, silently)."""
+    robot, task = robot_by_name("ur5"), dynsim.load_task("one_way")
+    motion = dynsim.plan(robot, task)
+    rest = np.zeros_like(motion.q)
+    static = np.abs(robot.inverse_dynamics(motion.q, rest, rest, gravity=motion.gravity,
+                                           payload=motion.payload)).max(axis=0)
+    j = int(np.argmax(static / robot.effort_limits))
+    limits = robot.effort_limits.copy()
+    limits[j] = static[j] * (1 + 5e-8)
+    ev = evaluate(robot.with_limits(effort_limits=limits), task, crosscheck=False)
+    assert ev.cycle_time_method == "scaled" and ev.min_cycle_time_s == ev.scaled_cycle_time_s
+    assert any(w.startswith("no time-optimal timing: the static torques") for w in ev.warnings)
