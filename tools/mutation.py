@@ -256,9 +256,7 @@ def run_module(module: str, tests: list[str], max_mutants: int | None, jobs: int
     chosen: list[str] = []
     if max_mutants is not None and len(names) > max_mutants:
         chosen = sorted(random.Random(seed).sample(names, max_mutants))
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # only the mutated copy
-    env["MPLBACKEND"] = "Agg"
-    env["NUMBA_DISABLE_JIT"] = "1"  # mutmut's trampolines are Python: run numba's code as such
+    env = _environment()
     log = work / "mutmut.log"
     with open(log, "w", encoding="utf-8") as out:
         proc = subprocess.run([_mutmut(), "run", "--max-children", str(jobs), *chosen], cwd=work,
@@ -273,11 +271,22 @@ def run_module(module: str, tests: list[str], max_mutants: int | None, jobs: int
     return result
 
 
+def _environment() -> dict[str, str]:
+    """This process's environment for mutmut's and the re-check's runs.
+
+    No PYTHONPATH (only the mutated copy is imported), Agg plots, and numba's code run as
+    Python (mutmut's trampolines are Python: numba cannot compile them).
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env.update(MPLBACKEND="Agg", NUMBA_DISABLE_JIT="1")
+    return env
+
+
 def _pytest(mutants: Path, tests: list[str], mutant: str, timeout: float | None
             ) -> int | None:
     """Exit status of plain pytest on ``tests`` with ``mutant`` switched on (None: timeout)."""
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env.update(PYTHONPATH=str(mutants / "src"), MUTANT_UNDER_TEST=mutant, MPLBACKEND="Agg")
+    env = _environment()
+    env.update(PYTHONPATH=str(mutants / "src"), MUTANT_UNDER_TEST=mutant)
     cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
     try:
         return subprocess.run(cmd, cwd=mutants, env=env, stdout=subprocess.DEVNULL,
