@@ -224,5 +224,5 @@ def test_rows_that_do_not_match_or_are_nan_are_refused():
     for k in range(4):
         bad = [v.copy() for v in (a, b, c, bound)]
         bad[k][5, 0] = np.nan
-        with pytest.raises(ValueError, match="is NaN"):
+        with pytest.raises(ValueError, match=r"^a stage row, bound or gridpoint is NaN$"):
             parameterize(*bad, r)
