@@ -65,9 +65,10 @@ def test_a_short_move_has_at_least_min_segment_steps(period, outputs):
     end[:3, 3] += [0.001, 0.0, 0.0]
     path = cartesian_path(task_through(A, end, accel=100.0, sample_period=period))
     assert 0.005 < path.duration < 0.012
-    t, out = _moving_grid(path, 0)
-    assert out[0] and out.sum() == outputs + 1 and t[-1] == path.duration
-    steps = np.diff(np.unique(path.t[(path.segment == 0) & ~path.at_rest]))
+    moving = (path.segment == 0) & ~path.at_rest
+    out = path.output[moving]  # the output flags of every sample, switch pairs included
+    assert out[0] and out.sum() == outputs + 1 and path.t[moving][-1] == path.duration
+    steps = np.diff(np.unique(path.t[moving]))
     assert len(steps) >= MIN_SEGMENT_STEPS
     assert steps.max() <= path.duration / MIN_SEGMENT_STEPS * (1 + 1e-9)
 
