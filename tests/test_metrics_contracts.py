@@ -372,15 +372,16 @@ def test_the_evaluation_checks_collisions_by_default(ur10):
     assert ur10.min_clearance_m is not None and ur10.min_clearance_m > 0
 
 
-def test_no_time_optimal_traversal_keeps_the_scaled_time_without_a_warning(
+def test_no_time_optimal_traversal_keeps_the_scaled_time_with_a_warning(
         robot_by_name, task, monkeypatch):
     """time_optimal returns None where the static torque reaches a limit between the
-    evaluation's samples (its own grid is finer): the cycle time is then the scaled one."""
+    evaluation's samples (its own grid is finer) or comes within its slack of one: the
+    cycle time is then the scaled one, and a warning says so (it is not the optimum)."""
     monkeypatch.setattr(metrics, "time_optimal", lambda *args: None)
     ev = _quick(robot_by_name("ur10"), task)
     assert (ev.cycle_time_method, ev.time_optimal) == ("scaled", None)
     assert (ev.min_cycle_time_s, ev.binding) == (ev.scaled_cycle_time_s, ev.scaled_binding)
-    assert not [w for w in ev.warnings if "time-optimal" in w]
+    assert [w for w in ev.warnings if w.startswith("no time-optimal timing")]
 
 
 def test_an_unreachable_row_still_names_the_drive_model(robot_by_name, task):

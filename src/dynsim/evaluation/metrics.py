@@ -324,10 +324,11 @@ def _time_optimal(robot: Robot, motion: Motion, motor: bool,
         fastest = time_optimal(robot, motion, motor, margin)
     except ConvergenceError as err:
         return None, f"time-optimal timing not found ({err}); the cycle time is the scaled one"
-    if fastest is None:  # the static torques are within the LP's slack of a limit
+    if fastest is None:  # a static torque at a limit, between samples or within the slack
         return None, (f"no time-optimal timing: the static torques (gravity, payload, "
-                      f"Coulomb friction) come within {SOLVER_SLACK:g} of a limit on the "
-                      "path; the cycle time is the scaled one")
+                      f"Coulomb friction) reach or come within {SOLVER_SLACK:g} of a limit "
+                      "on the path (at a sample or between two); the cycle time is the "
+                      "scaled one")
     if not fastest.within_limits():
         return fastest, (f"the time-optimal timing exceeds a limit by "
                          f"{fastest.max_limit_ratio - 1:.2g} (relative) at a check sample")
