@@ -11,6 +11,7 @@ import copy
 
 import numpy as np
 import pytest
+from scipy.optimize import least_squares
 
 import dynsim
 from dynsim.errors import UnreachableError
@@ -33,8 +34,11 @@ def _without_closed_form(robot):
 def test_a_limit_exceeded_between_knots_ends_the_path_at_that_sample(robot_by_name, closed):
     """Joint 6 (the flange's own axis) bumps 0.15 rad up around sample 105, between the knots
     (every 10 samples) that all lie within its limit; only sample 105 passes the limit, by
-    1.5e-4 rad. The path ends there, and the best IK within the limits (joint 6 on its
-    limit) misses that pose by exactly the excess, a rotation about the flange's z."""
+    1.5e-4 rad. The path ends there, and the best IK within the limits is the least pose
+    error |[Δp; Δθ]| there: below the excess (joint 6 on its limit, the rest as on the
+    path, misses by exactly the excess, a rotation about the flange's z; tilting the other
+    joints trades some of it for position), and equal to the minimum that scipy's dogbox
+    least squares within the limits finds from that joint vector."""
     robot = robot_by_name("ur5")
     t = np.linspace(0.0, 1.0, 200)
     q = np.tile(Q0, (len(t), 1))
@@ -49,8 +53,24 @@ def test_a_limit_exceeded_between_knots_ends_the_path_at_that_sample(robot_by_na
         follow_path(arm, poses, t, seed=Q0, max_branches=1)
     assert err.value.time == t[105]
     np.testing.assert_array_equal(err.value.pose, poses[105])
-    assert err.value.orientation_error == pytest.approx(q[105, 5] - upper[5], rel=1e-6)
-    assert err.value.position_error < 1e-12
+    on_limit = q[105].copy()
+    on_limit[5] = upper[5]
+    excess = q[105, 5] - upper[5]
+    pos, rot = _least_error(limited, poses[105], on_limit)
+    assert np.hypot(pos, rot) < 0.9 * excess
+    assert err.value.position_error == pytest.approx(pos, rel=1e-6)
+    assert err.value.orientation_error == pytest.approx(rot, rel=1e-6)
+
+
+def _least_error(robot, pose, start):
+    """|Δp|, |Δθ| where the pose error is least within the limits, dogbox from ``start``."""
+    def error(x):
+        return ik.pose_error(robot.forward_kinematics(x), pose)
+
+    fit = least_squares(error, start, bounds=(robot.lower_limits, robot.upper_limits),
+                        method="dogbox", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    best = error(fit.x)
+    return np.linalg.norm(best[:3]), np.linalg.norm(best[3:])
 
 
 def _stretched_path(robot, count=51):
@@ -105,8 +125,8 @@ def test_a_joint_swinging_between_the_finest_knots_is_still_followed(robot_by_na
 def test_when_every_start_fails_at_one_knot_the_best_attempt_is_reported(robot_by_name):
     """From sample 100 on the poses are out of reach (at the shoulder, pointing up, inside
     the reach sphere): every start of the knot follower fails at that knot. The error
-    reported is the best attempt there (least position + rotation error) of those each
-    start gives when it is followed alone."""
+    reported is the least pose error |[Δp; Δθ]| of those each start gives when it is
+    followed alone."""
     robot = _without_closed_form(robot_by_name("ur5"))
     task = dynsim.load_task("one_way")
     path = cartesian_path(task).in_frame(task.base_for("ur5"))
@@ -116,12 +136,53 @@ def test_when_every_start_fails_at_one_knot_the_best_attempt_is_reported(robot_b
     for start in robot.ik_solutions(poses[0]):
         with pytest.raises(UnreachableError) as err:
             follow_path(robot, poses, path.t, seed=start, max_branches=1)
-        alone.append((err.value.position_error + err.value.orientation_error, err.value))
+        alone.append((np.hypot(err.value.position_error, err.value.orientation_error),
+                      err.value))
     assert len(alone) == 8 and len({e.time for _, e in alone}) == 1
     with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
         follow_path(robot, poses, path.t)
     best = min(alone, key=lambda a: a[0])[1]
-    assert max(e for e, _ in alone) > 1.2 * min(e for e, _ in alone)  # the choice matters
     assert err.value.time == best.time
     assert (err.value.position_error, err.value.orientation_error) == (
         best.position_error, best.orientation_error)
+
+
+@pytest.mark.parametrize("case", ["line", "two samples", "turned"])
+def test_the_best_ik_reported_beyond_the_reach_is_the_least_pose_error(robot_by_name, case):
+    """The last pose of a joint line ending with the elbow straight is pushed 1 cm straight
+    out, beyond the reach. The error reports the least pose error |[Δp; Δθ]| a joint
+    vector within the limits leaves there, near the path: below 1 cm (the line's own last
+    joint vector misses by exactly 1 cm, and tilting the flange trades a little rotation
+    for more position), and equal to the local minimum MINPACK's Levenberg–Marquardt finds
+    from that joint vector. Also for the line's last two samples only, and for a line on
+    which joint 1 turns 5.5 rad within limits [−0.5, 6.5] (from the path's start the
+    short way round to the last pose is blocked by the limit)."""
+    robot = robot_by_name("ur5")
+    q, t, _ = _stretched_path(robot)
+    if case == "two samples":
+        q, t = q[-2:], t[-2:]
+    if case == "turned":
+        t = np.linspace(0.0, 1.0, 201)
+        q = q[0] + t[:, None] * (q[-1] - q[0])
+        q[:, 0] = 5.5 * t
+        lower, upper = robot.lower_limits.copy(), robot.upper_limits.copy()
+        lower[0], upper[0] = -0.5, 6.5
+        robot = robot.with_limits(lower=lower, upper=upper)
+    frames = joint_frames(robot.chain, q[-1])
+    out = frames[3, :3, 3] - frames[1, :3, 3]  # from the shoulder to the wrist, straight
+    poses = robot.forward_kinematics(q)
+    poses[-1, :3, 3] += 0.01 * out / np.linalg.norm(out)
+    with pytest.raises(UnreachableError, match="leaves the reachable workspace") as err:
+        follow_path(robot, poses, t, seed=q[0], max_branches=1)
+    assert err.value.time == t[-1]
+
+    def error(x):
+        return ik.pose_error(robot.forward_kinematics(x), poses[-1])
+
+    fit = least_squares(error, q[-1], method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    assert np.all((fit.x > robot.lower_limits) & (fit.x < robot.upper_limits))
+    best = error(fit.x)
+    reported = np.hypot(err.value.position_error, err.value.orientation_error)
+    assert reported < 0.01 - 1e-6
+    assert err.value.position_error == pytest.approx(np.linalg.norm(best[:3]), rel=1e-6)
+    assert err.value.orientation_error == pytest.approx(np.linalg.norm(best[3:]), rel=1e-6)

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import numpy as np
+from scipy.optimize import least_squares
 
 from dynsim.errors import UnreachableError
 from dynsim.serial import ik
@@ -124,8 +125,24 @@ def _follow_branches(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.
             farthest = (len(q), q[-1])
     if not found:
         k, last = farthest
-        res = robot.solve_ik(poses[k:k + 1], last[None], max_iter=100)  # the best attempt there
-        unreachable(robot, t[k], poses[k], res)
+        unreachable(robot, t[k], poses[k], _least_miss(robot, poses[k], last[None]))
+
+
+def _least_miss(robot: Robot, pose: np.ndarray, attempts: np.ndarray) -> ik.IKResult:
+    """The best IK within the limits from ``attempts`` (m, n): the least pose error there.
+
+    From each attempt, a local minimum of |[Δp; Δθ]|² over the joint range (a bounded
+    trust-region least squares run to convergence); the least of them. A number that does
+    not depend on where an iteration stops, as the damped least squares' iterates beyond
+    the reach do.
+    """
+    def error(x: np.ndarray) -> np.ndarray:
+        return ik.pose_error(robot.forward_kinematics(x), pose)
+
+    fits = [least_squares(error, q, bounds=(robot.lower_limits, robot.upper_limits),
+                          xtol=1e-15, ftol=1e-15, gtol=1e-15) for q in attempts]
+    best = min(fits, key=lambda fit: fit.cost)
+    return ik.IKResult.of(best.x[None], error(best.x)[None], best.nfev)
 
 
 def _polish(robot: Robot, poses: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -252,9 +269,10 @@ def _carried(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray,
             found = True
             yield res.q
         else:
-            last = (t[bad[0]], poses[bad[0]], res, bad[0])
+            last = (t[bad[0]], poses[bad[0]], res.q[bad[:1]])
     if not (found or quiet):
-        unreachable(robot, *last)
+        time, pose, attempts = last
+        unreachable(robot, time, pose, _least_miss(robot, pose, attempts))
 
 
 def _grid(t: np.ndarray, spacing: float) -> np.ndarray:
@@ -291,8 +309,8 @@ def _carry(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray, t
 
     Returns:
         (knot indices (K,), joint vectors (K, starts, n), which starts carried through,
-        (time, pose, result, index) of the last failure or None: the index of the best
-        attempt at that knot, the least position + rotation error).
+        (time, pose, the failed attempts (m, n) there) of the last knot that failed, or
+        None).
     """
     knots = _grid(t, spacing)
     qk = np.empty((len(knots), len(starts), robot.dof))
@@ -312,8 +330,7 @@ def _carry(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray, t
         idx = np.flatnonzero(alive)
         qk[k, idx] = res.q
         if not ok.all():
-            last = (t[knots[k]], poses[knots[k]], res, int(np.argmin(
-                res.position_error + res.orientation_error)))
+            last = (t[knots[k]], poses[knots[k]], res.q[~ok])
             alive[idx[~ok]] = False
         if not alive.any():
             break
@@ -327,18 +344,16 @@ def _merge(res: ik.IKResult, mask: np.ndarray, again: ik.IKResult) -> ik.IKResul
     return ik.IKResult(q, pos, rot, max(res.iterations, again.iterations))
 
 
-def unreachable(robot: Robot, time: float, pose: np.ndarray, res: ik.IKResult,
-                index: int = 0) -> None:
+def unreachable(robot: Robot, time: float, pose: np.ndarray, res: ik.IKResult) -> None:
     """Raise the UnreachableError of a path that leaves the workspace at ``time`` [s].
 
     Args:
         robot: the robot.
         time: where along the path [s].
         pose: the flange pose it cannot reach, (4, 4), base frame.
-        res: the best IK attempt there.
-        index: the entry of ``res`` to report.
+        res: the best IK attempt there, its first entry reported.
     """
-    pos, rot = float(res.position_error[index]), float(res.orientation_error[index])
+    pos, rot = float(res.position_error[0]), float(res.orientation_error[0])
     raise UnreachableError(
         f"{robot.name}: the path leaves the reachable workspace at t = {time:.3f} s "
         f"(flange at {np.round(pose[:3, 3], 3).tolist()} m in the base frame; best IK within "
