@@ -186,3 +186,49 @@ def test_the_best_ik_reported_beyond_the_reach_is_the_least_pose_error(robot_by_
     assert reported < 0.01 - 1e-6
     assert err.value.position_error == pytest.approx(np.linalg.norm(best[:3]), rel=1e-6)
     assert err.value.orientation_error == pytest.approx(np.linalg.norm(best[3:]), rel=1e-6)
+
+
+def _near_the_other_wrist_singularity():
+    """A UR5 joint line whose branches of the other shoulder pass within 0.003 rad of
+    θ5 = 0, their wrist swinging up to 0.98 rad between samples 5 ms apart: knots every
+    KNOT_SPACING_S are too sparse for those branches, not for the path's own."""
+    qa = np.array([-0.372, -2.576, 1.312, -1.535, 2.545, 2.78])
+    qb = np.array([0.097, -3.075, 1.662, -1.998, 2.448, 2.351])
+    t = np.linspace(0.0, 1.0, 201)
+    return qa + t[:, None] * (qb - qa), t
+
+
+def test_no_branch_is_yielded_twice_when_later_starts_need_finer_knots(robot_by_name):
+    """Shoulder joint capped at −0.9 rad and the seed on another branch: after the quick
+    pass, three starts carry through the knots 50 ms apart and are yielded before one of
+    the other shoulder needs the fine knots. That retry must not give the three again:
+    each branch starts at its own IK solution of the first pose."""
+    robot = robot_by_name("ur5")
+    q, t = _near_the_other_wrist_singularity()
+    upper = robot.upper_limits.copy()
+    upper[1] = -0.9
+    arm = _without_closed_form(robot.with_limits(lower=robot.lower_limits, upper=upper))
+    seed = np.array([-0.37, -1.33, -1.31, -0.16, 2.54, 2.78])
+    poses = robot.forward_kinematics(q)
+    branches = list(path_branches(arm, poses, t, seed=seed))
+    firsts = np.array([b[0] for b in branches])
+    assert len(branches) >= 5
+    gaps = np.abs(firsts[:, None] - firsts[None]).max(axis=2)
+    assert gaps[~np.eye(len(firsts), dtype=bool)].min() > 1e-3
+    assert any(np.allclose(b, q, atol=1e-9) for b in branches)
+
+
+def test_the_starts_after_the_first_stay_quiet_when_finer_knots_find_nothing(robot_by_name):
+    """Limits leave the other shoulder's two swinging branches only: once the path's own
+    branch is yielded, those need the fine knots and fail there too. path_branches then
+    simply ends (it raises only on the first next), after the path's own branch."""
+    robot = robot_by_name("ur5")
+    q, t = _near_the_other_wrist_singularity()
+    lower, upper = robot.lower_limits.copy(), robot.upper_limits.copy()
+    lower[2], lower[3], lower[4], upper[4] = 0.0, -3.0, -2.0, 2.6
+    arm = _without_closed_form(robot.with_limits(lower=lower, upper=upper))
+    poses = robot.forward_kinematics(q)
+    assert len(arm.ik_solutions(poses[0], seed=q[0])) == 3
+    branches = list(path_branches(arm, poses, t, seed=q[0]))
+    assert len(branches) == 1
+    np.testing.assert_allclose(branches[0], q, atol=1e-9)
