@@ -269,7 +269,7 @@ def _carried(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray,
             found = True
             yield res.q
         else:
-            last = (t[bad[0]], poses[bad[0]], res.q[bad[:1]])
+            last = (t[bad[0]], poses[bad[0]], res.q[bad[0]][None])
     if not (found or quiet):
         time, pose, attempts = last
         unreachable(robot, time, pose, _least_miss(robot, pose, attempts))
