@@ -8,6 +8,7 @@ the tolerance the caller gave.
 """
 
 import copy
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -232,3 +233,30 @@ def test_the_starts_after_the_first_stay_quiet_when_finer_knots_find_nothing(rob
     branches = list(path_branches(arm, poses, t, seed=q[0]))
     assert len(branches) == 1
     np.testing.assert_allclose(branches[0], q, atol=1e-9)
+
+
+def test_when_sparse_knots_show_before_any_branch_every_start_is_followed_again(
+        robot_by_name, monkeypatch):
+    """A solver said to fail at samples 10 and 40 of the path's own branch unless its guess
+    is within 0.01 rad (the path moves 0.025 rad in 10 samples): the quick pass (first knot
+    sample 40, guessed from sample 0) and the knots 50 ms apart (first knot sample 10,
+    guessed from sample 0, also with 200 iterations) lose the path's own start; the
+    swinging branch after it then shows those knots too sparse. Followed again with knots
+    10 ms apart, every start, the path's own start comes first again."""
+    robot = _without_closed_form(robot_by_name("ur5"))
+    q, t = _near_the_other_wrist_singularity()
+    poses = robot.forward_kinematics(q)
+    solve = robot.solve_ik
+
+    def narrow(targets, guesses, rest=None, max_iter=60):
+        res = solve(targets, guesses, rest=rest, max_iter=max_iter)
+        for k in (10, 40):
+            on = np.all(targets == poses[k], axis=(1, 2))
+            off = np.abs(guesses - q[k]).max(axis=1)
+            fails = on & (off < 1.0) & (off > 0.01)
+            if fails.any():
+                res = replace(res, position_error=np.where(fails, 1.0, res.position_error))
+        return res
+
+    monkeypatch.setattr(robot, "solve_ik", narrow)
+    np.testing.assert_allclose(follow_path(robot, poses, t, seed=q[0]), q, atol=1e-9)
