@@ -1,10 +1,12 @@
 """Contracts of path following where its fallbacks act: a sample failing between knots that
 converged, a caller's tolerance finer than a sample's distance from the workspace, a joint
-swinging faster than the finest knots.
+swinging faster than the finest knots, knots too sparse for some branches only, the best
+IK reported where a path leaves the workspace.
 
-The oracles: the joint path that made the poses; a joint limit exceeded by a known angle
-about the flange's own axis (the best IK within the limits misses by exactly that angle);
-the tolerance the caller gave.
+The oracles: the joint path that made the poses; the least pose error found by other
+least-squares solvers (MINPACK's Levenberg–Marquardt, scipy's dogbox), below what a known
+joint vector misses by; the tolerance the caller gave; that each start gives at most one
+branch and that only the first ``next`` raises.
 """
 
 import copy
