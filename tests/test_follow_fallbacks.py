@@ -187,6 +187,7 @@ def test_the_best_ik_reported_beyond_the_reach_is_the_least_pose_error(robot_by_
     best = error(fit.x)
     reported = np.hypot(err.value.position_error, err.value.orientation_error)
     assert reported < 0.01 - 1e-6
+    assert reported == pytest.approx(np.linalg.norm(best), rel=1e-12)  # a minimum: stationary
     assert err.value.position_error == pytest.approx(np.linalg.norm(best[:3]), rel=1e-6)
     assert err.value.orientation_error == pytest.approx(np.linalg.norm(best[3:]), rel=1e-6)
 
