@@ -23,7 +23,7 @@ import pytest
 import dynsim
 from dynsim.errors import ConvergenceError, ShapeError
 from dynsim.evaluation import _topp
-from dynsim.evaluation.time_optimal import _active_share
+from dynsim.evaluation.time_optimal import _active_share, _binding
 from dynsim.serial.robot import Robot
 
 #: the path: q0 + D r + W sin(π r), every joint moving (q′ away from 0 at both ends)
@@ -293,7 +293,7 @@ def test_an_interval_where_no_limit_is_active_is_not_counted(turn):
     grid = _topp.PathGrid(0, r, q, np.tile(step, (4, 1)), np.zeros_like(q), index, index, 0)
     sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
     assert sol.u[1] == pytest.approx(0.0, abs=1e-6 * abs(sol.u[0]))
-    assert _active_share(dyn.robot, [sol]) == pytest.approx(0.8, rel=1e-6)
+    assert _active_share([sol]) == pytest.approx(0.8, rel=1e-6)
 
 
 # -- path_grids ------------------------------------------------------------------------
@@ -344,3 +344,18 @@ def test_a_motion_without_path_derivatives_is_refused(planned):
         _topp.path_grids(replace(planned, dq_dr=None))
     assert str(err.value) == ("ur5: the motion carries no path derivatives (plan it with "
                               "dynsim.plan)")
+
+
+def test_the_binding_limit_is_the_longest_active_over_all_segments(turn):
+    """Two segments: in the first (20 intervals) the last joint's torque is active, in the
+    second (2 intervals) the first joint's speed: the first is active the longest."""
+    grid, dyn, co, _ = turn
+    sol = _topp.retime(grid, co, dyn)
+    n = dyn.robot.dof
+    second = replace(sol, x=sol.x[:3], u=sol.u[:2], spans=sol.spans[:2],
+                     torque_ratio=np.zeros((3, 2, n)), speed_ratio=np.zeros((3, 2, n)))
+    second.speed_ratio[..., 0] = 1.0
+    names = dyn.robot.joint_names
+    assert _binding(dyn.robot, [second]) == f"{names[0]} speed"
+    assert _binding(dyn.robot, [sol, second]) == f"{names[-1]} torque"
+    assert _binding(dyn.robot, [second, sol]) == f"{names[-1]} torque"

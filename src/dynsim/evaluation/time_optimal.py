@@ -142,7 +142,7 @@ def time_optimal(robot: Robot, motion: Motion, motor: bool,
         friction_iterations=max((s.friction_iterations for s in solutions), default=0),
         tightenings=sum(s.tightenings for s in solutions),
         max_limit_ratio=max(ratios.values()), limit_ratio=ratios,
-        active_share=_active_share(robot, solutions), viscous_torques=viscous,
+        active_share=_active_share(solutions), viscous_torques=viscous,
         limit_margin=limit_margin)
 
 
@@ -248,7 +248,7 @@ def _binding(robot: Robot, solutions: list[Retimed]) -> str | None:
     return f"{robot.joint_names[longest % n]} {('torque', 'speed')[longest // n]}"
 
 
-def _active_share(robot: Robot, solutions: list[Retimed]) -> float:
+def _active_share(solutions: list[Retimed]) -> float:
     """Share of the moving time in intervals with a limit active to :data:`ACTIVE_TOL`."""
     active = total = 0.0
     for sol in solutions:
