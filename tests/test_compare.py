@@ -123,7 +123,7 @@ def test_outputs(tmp_path, capsys, result):
     for name, api in expected.items():  # the progress lines say what the table says
         assert progress[name].startswith(api["verdict"]), (name, progress[name])
         if api["min_cycle_time_s"] is not None:
-            assert f"min cycle {api['min_cycle_time_s']:.2f} s" in progress[name]
+            assert f"min cycle {api['min_cycle_time_s']:#.3g} s" in progress[name]
     assert (out / "robots" / "ur5" / "motion.csv").exists()
     for fig in ("joint_angles.png", "joint_torques.png", "torque_speed.png"):
         assert (out / "robots" / "ur5" / fig).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -76,7 +76,7 @@ def _compare(args: argparse.Namespace) -> int:
                         "reasons": [r.to_dict() for r in ev.reasons]})
         state = kind if ev.feasible else f"{kind} ({ev.reasons[0].kind})"
         if ev.min_cycle_time_s is not None:
-            state += f", min cycle {ev.min_cycle_time_s:.2f} s"
+            state += f", min cycle {ev.min_cycle_time_s:#.3g} s"
         print(f"[{k}/{count}] {ev.robot}: {state}", file=sys.stderr, flush=True)
 
     result = compare(task, names, criterion=args.criterion, motor=not args.rigid,
