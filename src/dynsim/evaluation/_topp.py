@@ -10,11 +10,12 @@ and the time-optimal parameterisation holds every torque and speed limit at thre
 samples per interval, all with the interval's constant u: the leaving side of its first
 gridpoint (x_i), the arriving side of its second (x_i + 2Δu) and its midpoint
 (x_i + Δu, as x is linear in r when u is constant). All three are linear in (u, x_i), so
-they are one stage of toppra's canonical linear form (the second one is toppra's own
+they are one stage of TOPP-RA's canonical linear form (the second one is toppra's own
 "interpolation" discretisation; the midpoint is the same idea at half the step), and
-the speed limit at the midpoint is the row x_i + Δu <= (q̇_max/|q′|)². The LP is solved
-within limits shrunk by :data:`SOLVER_SLACK`, so that the LP solver's feasibility
-tolerance (~1e-8 of a limit) never shows as an excess.
+the speed limit at the midpoint is the row x_i + Δu <= (q̇_max/|q′|)². Every gridpoint is
+a stage; the passes over them are :mod:`dynsim.evaluation._reachability`'s. The LP is
+solved within limits shrunk by :data:`SOLVER_SLACK`, so that rounding (and the tolerance
+of another LP solver, ~1e-8 of a limit, toppra's in the tests) never shows as an excess.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ MAX_SOLVES = 40
 #: Two samples of a segment closer than this in r are the same gridpoint (phase switches).
 SAME_R = 1e-12
 
-#: Bound on x = ṙ² where no joint moves (q′ = 0) [1/s²] (toppra's solver bound is 1e8).
+#: Bound on x = ṙ² where no joint moves (q′ = 0) [1/s²] (the passes bound |u| by 1e8).
 X_CAP = 1e7
 
 
