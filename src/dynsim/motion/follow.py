@@ -10,7 +10,6 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from dynsim.errors import UnreachableError
 from dynsim.serial import ik
@@ -136,6 +135,8 @@ def _least_miss(robot: Robot, pose: np.ndarray, attempts: np.ndarray) -> ik.IKRe
     not depend on where an iteration stops, as the damped least squares' iterates beyond
     the reach do.
     """
+    from scipy.optimize import least_squares  # only on the way to an error (0.2 s import)
+
     def error(x: np.ndarray) -> np.ndarray:
         return ik.pose_error(robot.forward_kinematics(x), pose)
 
