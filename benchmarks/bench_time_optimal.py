@@ -44,50 +44,24 @@ def rnea_unit() -> float:
     return best_of(loop, 5)
 
 
-def segment_rows(robot, motion) -> list[tuple]:
+def segment_problems(robot, motion) -> list[tuple]:
     """(a, b, c, x bounds, r) of each segment's first TOPP-RA solve (friction taken as 0)."""
     dyn = _topp.PathDynamics(robot, motion, True, 1.0)
     grids = _topp.path_grids(motion)
     problems = []
     for grid, co in zip(grids, dyn.coefficients(grids), strict=True):
         dq = grid.points()[1]
-        with np.errstate(divide="ignore"):
-            x_max = np.minimum(np.min((dyn.speed / np.abs(dq)) ** 2, axis=1), _topp.X_CAP)
-        torque = np.tile(dyn.torque, (len(dq), 1))
-        rows = _topp._stage_rows(grid, co, (np.zeros_like(co.v), np.zeros_like(co.v)), torque,
-                                 x_max)
-        bound = np.column_stack([np.zeros(len(grid.r)), x_max[:len(grid.r)]])
-        problems.append((*rows, bound, grid.r))
+        zero = np.zeros_like(co.v)
+        problems.append(_topp.stage_problem(grid, co, (zero, zero), np.tile(dyn.torque,
+                        (len(dq), 1)), np.tile(dyn.speed, (len(dq), 1)), dq))
     return problems
-
-
-def toppra_passes(a, b, c, bound, r) -> None:
-    """toppra's TOPPRA (seidel) on the same rows, rest to rest."""
-    import toppra
-    from toppra.constraint import DiscretizationType, LinearConstraint
-
-    class Rows(LinearConstraint):
-        def __init__(self) -> None:
-            super().__init__()
-            self.set_discretization_type(DiscretizationType.Collocation)
-            self.identical = True
-
-        def compute_constraint_params(self, path, gridpoints):  # noqa: D102
-            return a, b, c, np.eye(a.shape[1]), np.ones(a.shape[1]), None, bound
-
-    class Interval(toppra.interpolator.AbstractGeometricPath):
-        path_interval = np.array([0.0, 1.0])
-        dof = 1
-
-    toppra.algorithm.TOPPRA([Rows()], Interval(), gridpoints=r,
-                            solver_wrapper="seidel").compute_parameterization(0.0, 0.0)
 
 
 def main() -> None:
     args = task_arguments(__doc__)
     task = load_task(args.task)
     start = time.perf_counter()
-    from dynsim.evaluation._reachability import parameterize  # imports numba
+    from dynsim.evaluation._reachability import parameterize, toppra_parameterize  # numba
 
     r = np.linspace(0.0, 1.0, 3)
     parameterize(np.ones((3, 1)), np.zeros((3, 1)), np.zeros((3, 1)),
@@ -123,9 +97,9 @@ def main() -> None:
                   f"traversal ({ev.reasons[0].message})")
             continue
         ratio = result.limit_ratio
-        problems = segment_rows(robot, ev.motion)
+        problems = segment_problems(robot, ev.motion)
         passes = best_of(lambda p=problems: [parameterize(*x) for x in p], args.repeat)
-        theirs = (best_of(lambda p=problems: [toppra_passes(*x) for x in p], args.repeat)
+        theirs = (best_of(lambda p=problems: [toppra_parameterize(*x) for x in p], args.repeat)
                   if toppra else float("nan"))
         passes_total, toppra_total = passes_total + passes, toppra_total + theirs
         print(f"{name:13s} {seconds * 1e3:7.1f} {seconds / unit:6.2f} {segments:4d} "

@@ -186,31 +186,13 @@ def test_rows_without_u_bound_x():
 
 @pytest.mark.parametrize("seed", [5, 6])
 def test_toppra_gives_the_same_profile_on_the_same_rows(seed):
-    toppra = pytest.importorskip("toppra")
-    from toppra.constraint import DiscretizationType, LinearConstraint
-
+    pytest.importorskip("toppra")
     rng = np.random.default_rng(seed)
     a, b, c, bound, r = _random_problem(rng, stages=200, rows=12)
-    cols = a.shape[1]
-
-    class Rows(LinearConstraint):
-        def __init__(self) -> None:
-            super().__init__()
-            self.set_discretization_type(DiscretizationType.Collocation)
-            self.identical = True
-
-        def compute_constraint_params(self, path, gridpoints):  # noqa: D102
-            return a, b, c, np.eye(cols), np.ones(cols), None, bound
-
-    class Interval(toppra.interpolator.AbstractGeometricPath):
-        path_interval = np.array([0.0, 1.0])
-        dof = 1
-
-    _, sd, _ = toppra.algorithm.TOPPRA([Rows()], Interval(), gridpoints=r,
-                                       solver_wrapper="seidel").compute_parameterization(0, 0)
+    theirs = _reachability.toppra_parameterize(a, b, c, bound, r)
     x = parameterize(a, b, c, bound, r)
-    assert np.all(x >= sd**2 - 1e-12)  # toppra stays below by its guard, and only by it
-    np.testing.assert_allclose(x, sd**2, rtol=1e-9, atol=TOPPRA_GUARD * len(r))
+    assert np.all(x >= theirs - 1e-12)  # toppra stays below by its guard, and only by it
+    np.testing.assert_allclose(x, theirs, rtol=1e-9, atol=TOPPRA_GUARD * len(r))
 
 
 def test_rows_that_do_not_match_or_are_nan_are_refused():

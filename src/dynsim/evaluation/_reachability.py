@@ -198,3 +198,38 @@ def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarra
     if np.isnan(sets).any() or sets[0, 0] > 0.0:  # rest at the start is not controllable
         return None
     return _forward(a, b, c, sets, r)
+
+
+def toppra_parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarray,
+                        r: np.ndarray) -> np.ndarray | None:
+    """The same problem as :func:`parameterize`, solved by toppra (its ``seidel`` solver).
+
+    The oracle of the tests and of ``benchmarks/bench_time_optimal.py``; toppra is in the
+    test extra, not a dependency of dynsim.
+
+    Returns:
+        x [1/s²], (S+1,), or None where toppra finds no traversal.
+    """
+    import toppra
+    from toppra.constraint import DiscretizationType, LinearConstraint
+
+    class Rows(LinearConstraint):
+        """``a u + b x + c <= 1`` at every stage, and the bounds on x."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.set_discretization_type(DiscretizationType.Collocation)
+            self.identical = True
+
+        def compute_constraint_params(self, path, gridpoints):  # noqa: D102
+            return a, b, c, np.eye(a.shape[1]), np.ones(a.shape[1]), None, x_bound
+
+    class Interval(toppra.interpolator.AbstractGeometricPath):
+        """The path parameter's range; the path itself enters through the rows."""
+
+        path_interval = np.array([0.0, 1.0])
+        dof = 1
+
+    algo = toppra.algorithm.TOPPRA([Rows()], Interval(), gridpoints=r, solver_wrapper="seidel")
+    _, sd, _ = algo.compute_parameterization(0.0, 0.0)
+    return None if sd is None else sd**2

@@ -366,6 +366,24 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
            ) -> tuple[np.ndarray, np.ndarray] | None:
     """One TOPP-RA solve from rest to rest; (x at the gridpoints, u per interval) or None.
 
+    The arguments are :func:`stage_problem`'s.
+    """
+    from dynsim.evaluation._reachability import parameterize  # numba: only when asked
+
+    x = parameterize(*stage_problem(grid, co, friction, torque, speed, dq))
+    if x is None:
+        return None
+    return x, np.diff(x) / (2.0 * np.diff(grid.r))
+
+
+def stage_problem(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndarray],
+                  torque: np.ndarray, speed: np.ndarray, dq: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A segment's LP for TOPP-RA's passes: (a, b, c, x bounds, r).
+
+    The rows a, b, c of :func:`_stage_rows`, the bounds on x at the gridpoints (0, and
+    (q̇_max/|q′|)² or :data:`X_CAP`), (N+1, 2), and the gridpoints r.
+
     Args:
         grid: the segment.
         co: its torque coefficients.
@@ -375,16 +393,11 @@ def _solve(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndar
         speed: the speed limits held at each point, (2N+1, n) [rad/s | m/s].
         dq: q′ at each point, (2N+1, n).
     """
-    from dynsim.evaluation._reachability import parameterize  # numba: only when asked
-
     with np.errstate(divide="ignore"):
         x_max = np.minimum(np.min((speed / np.abs(dq)) ** 2, axis=1), X_CAP)
     points = len(grid.r)
     a, b, c = _stage_rows(grid, co, friction, torque, x_max)
-    x = parameterize(a, b, c, np.column_stack([np.zeros(points), x_max[:points]]), grid.r)
-    if x is None:
-        return None
-    return x, np.diff(x) / (2.0 * np.diff(grid.r))
+    return a, b, c, np.column_stack([np.zeros(points), x_max[:points]]), grid.r
 
 
 def _stage_rows(grid: PathGrid, co: Coefficients, friction: tuple[np.ndarray, np.ndarray],
