@@ -193,6 +193,9 @@ def test_toppra_gives_the_same_profile_on_the_same_rows(seed):
     x = parameterize(a, b, c, bound, r)
     assert np.all(x >= theirs - 1e-12)  # toppra stays below by its guard, and only by it
     np.testing.assert_allclose(x, theirs, rtol=1e-9, atol=TOPPRA_GUARD * len(r))
+    a[-2, 1], b[-2, 1], c[-2, 1] = -1.0, 0.0, 2.0  # u >= 1 before the end: no way to rest
+    assert parameterize(a, b, c, bound, r) is None
+    assert _reachability.toppra_parameterize(a, b, c, bound, r) is None
 
 
 def test_rows_that_do_not_match_or_are_nan_are_refused():
