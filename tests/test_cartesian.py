@@ -289,3 +289,15 @@ def test_a_zero_tool_gives_exactly_the_plain_path():
     for name in ("t", "poses", "twist", "accel", "r", "rd", "rdd"):
         np.testing.assert_array_equal(getattr(zero, name), getattr(plain, name))
     np.testing.assert_array_equal(zero.path_derivatives()[1], plain.path_derivatives()[1])
+
+
+def test_a_task_is_sampled_once_and_its_path_cannot_be_changed():
+    """A placement search plans one task at many bases: the path is the same object."""
+    task = dynsim.load_task("default")
+    path = cartesian_path(task)
+    assert cartesian_path(task) is path
+    assert cartesian_path(dataclasses.replace(task)) is not path  # another task object
+    slow = cartesian_path(task, time_scale=2.0)
+    np.testing.assert_array_equal(slow.t, 2.0 * path.t)
+    with pytest.raises(ValueError):
+        path.poses[0, 0, 3] = 1.0

@@ -14,6 +14,7 @@ from dynsim.errors import ConvergenceError
 from dynsim.evaluation import metrics
 from dynsim.evaluation.metrics import Reason, evaluate
 from dynsim.evaluation.time_optimal import time_optimal
+from dynsim.motion import plan as plan_module
 from dynsim.serial.robot import Robot
 
 ROW_KEYS = {
@@ -124,16 +125,14 @@ def test_a_time_optimal_timing_over_a_limit_is_kept_with_a_warning(robot_by_name
 
 def test_a_path_close_to_a_singularity_is_a_reason_with_its_time_and_value(
         robot_by_name, task, monkeypatch):
-    plans = metrics.plans
+    conditioning = plan_module._conditioning
 
-    def through_a_singularity(*args, **kwargs):
-        for motion in plans(*args, **kwargs):
-            conditioning = motion.conditioning.copy()
-            k = len(conditioning) // 2
-            conditioning[k] = 0.004
-            yield replace(motion, conditioning=conditioning)
+    def through_a_singularity(jac, length):
+        values = conditioning(jac, length)
+        values[len(values) // 2] = 0.004
+        return values
 
-    monkeypatch.setattr(metrics, "plans", through_a_singularity)
+    monkeypatch.setattr(plan_module, "_conditioning", through_a_singularity)
     ev = _quick(robot_by_name("ur10"), task)
     (reason,) = [r for r in ev.reasons if r.kind == "singularity"]
     t = ev.motion.t[len(ev.motion.t) // 2]
@@ -407,14 +406,23 @@ def test_up_to_max_branches_are_tried_for_a_collision_free_one(monkeypatch, free
     assert metrics.MAX_BRANCHES == 8
     checked = []
 
-    def check(robot, motion, task, **options):
-        checked.append(motion)
-        return dataclasses.make_dataclass("Check", ["collision_free"])(motion == free)
+    class Branch:  # branch i; its Motion is ("motion", i)
+        def __init__(self, i):
+            self.i = i
 
-    monkeypatch.setattr(metrics, "plans", lambda *args, **kwargs: iter(range(12)))
+        def motion(self):
+            return ("motion", self.i)
+
+    def check(robot, motion, task, **options):
+        i = motion.i if isinstance(motion, Branch) else motion[1]
+        checked.append(i)
+        return dataclasses.make_dataclass("Check", ["collision_free"])(i == free)
+
+    monkeypatch.setattr(metrics, "branches", lambda *args, **kwargs: map(Branch, range(12)))
     monkeypatch.setattr(metrics, "check_motion", check)
+    monkeypatch.setattr(metrics, "remember", lambda *args: None)
     motion, found = metrics.planned_motion(None, None)
-    assert motion == chosen and found.collision_free == (free == chosen)
+    assert motion == ("motion", chosen) and found.collision_free == (free == chosen)
     assert sorted(set(checked)) == list(range(8))  # the 9th branch is never checked
 
 
@@ -422,3 +430,29 @@ def test_collisions_off_checks_nothing(robot_by_name, task):
     """(On by default: test_the_evaluation_checks_collisions_by_default.)"""
     still = replace(task, waypoints=np.stack([task.waypoints[0]] * 2), dwell=np.zeros(2))
     assert _quick(robot_by_name("ur10"), still, optimal=False).min_clearance_m is None
+
+
+def test_a_branch_dropped_for_a_collision_never_builds_its_motion(robot_by_name, monkeypatch):
+    """On the default task the UR5's nearest branch collides: it is checked on its joint
+    path only, and the motion taken is the next branch's, with the check made on it."""
+    built = []
+    build = plan_module.Branch._build
+    monkeypatch.setattr(plan_module.Branch, "_build",
+                        lambda self: built.append(self) or build(self))
+    checked = []
+    check = metrics.check_motion
+
+    def spy(robot, motion, task, **options):
+        checked.append(motion)
+        return check(robot, motion, task, **options)
+
+    monkeypatch.setattr(metrics, "check_motion", spy)
+    robot, task = robot_by_name("ur5"), dynsim.load_task("default")
+    motion, found = metrics.planned_motion(robot, task)
+    assert len(checked) == 2 and built == [checked[1]]  # the first collides, is never built
+    assert motion is checked[1].motion() and found.collision_free
+    assert check(robot, motion, task) is found  # the Motion's check is its branch's
+    nearest = dynsim.plan(robot, task)
+    np.testing.assert_array_equal(nearest.q, checked[0].q)
+    np.testing.assert_array_equal(nearest.qd, checked[0].qd)  # the rates checked: the Motion's
+    assert not check(robot, nearest, task).collision_free

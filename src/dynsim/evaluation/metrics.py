@@ -17,9 +17,9 @@ from dynsim.evaluation.cycle_time import (
     torque_parts,
 )
 from dynsim.evaluation.time_optimal import TimeOptimal, time_optimal
-from dynsim.geometry.collisions import PathClearance, check_motion
+from dynsim.geometry.collisions import PathClearance, check_motion, remember
 from dynsim.motion.cartesian import cartesian_path
-from dynsim.motion.plan import SINGULAR_THRESHOLD, Motion, plans
+from dynsim.motion.plan import SINGULAR_THRESHOLD, Motion, branches
 from dynsim.parallel import one_blas_thread
 from dynsim.rigid import GRAVITY
 from dynsim.serial.robot import Robot
@@ -196,15 +196,18 @@ def planned_motion(robot: Robot, task: Task, base: np.ndarray | None = None,
     Raises:
         UnreachableError: no branch carries through the path.
     """
-    candidates = plans(robot, task, base=base, gravity=gravity)
+    candidates = branches(robot, task, base=base, gravity=gravity)
     first = next(candidates)
     if not collisions:
-        return first, None
-    for motion in itertools.chain([first], itertools.islice(candidates, MAX_BRANCHES - 1)):
-        check = check_motion(robot, motion, task, give_up_at_contact=True)
+        return first.motion(), None
+    for branch in itertools.chain([first], itertools.islice(candidates, MAX_BRANCHES - 1)):
+        check = check_motion(robot, branch, task, give_up_at_contact=True)
         if check is not None and check.collision_free:
+            motion = branch.motion()
+            remember(robot, motion, task, check)
             return motion, check
-    return first, check_motion(robot, first, task)
+    motion = first.motion()
+    return motion, check_motion(robot, motion, task)
 
 
 @one_blas_thread()

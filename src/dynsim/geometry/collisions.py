@@ -26,9 +26,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dynsim._memo import IdentityMemo
 from dynsim.geometry.bodies import payload_box
 from dynsim.geometry.files import package_roots
-from dynsim.motion.plan import Motion
+from dynsim.motion.plan import Branch, Motion
 from dynsim.serial.robot import Robot
 from dynsim.specs.task import Task
 
@@ -126,12 +127,22 @@ class PathClearance:
                      value=c.penetration_m) for c in self.contacts]
 
 
-def collision_scene(robot: Robot, motion: Motion, task: Task) -> CollisionScene:
+def collision_scene(robot: Robot, motion: Motion | Branch, task: Task) -> CollisionScene:
     """The robot, the motion's payload and the task's obstacles, in the robot's base frame.
 
     Returns a :class:`~dynsim.geometry.collision_pinocchio_backend.CollisionScene`
-    (Pinocchio is imported here, not when this module is).
+    (Pinocchio is imported here, not when this module is); the same one for the same robot,
+    task, base array and payload (the branches of one evaluation share them).
     """
+    key = (robot, task, motion.base, motion.payload)
+    return _SCENES.lookup(key, lambda: _scene(robot, motion, task))
+
+
+#: The last scenes, keyed by (robot, task, base, payload).
+_SCENES = IdentityMemo(4)
+
+
+def _scene(robot: Robot, motion: Motion | Branch, task: Task) -> CollisionScene:
     from dynsim.geometry import collision_pinocchio_backend as backend
 
     arm = robot.pinocchio
@@ -147,14 +158,12 @@ def collision_scene(robot: Robot, motion: Motion, task: Task) -> CollisionScene:
                                   ALWAYS_FRACTION)
 
 
-#: The last checks, as ((robot, motion, task), result), newest last (objects kept alive so
-#: that identity stays a valid key).
-_MEMO: list[tuple[tuple, PathClearance]] = []
-_MEMO_SIZE = 16
+#: The last checks, keyed by (robot, motion, task).
+_CHECKS = IdentityMemo(16)
 
 
-def check_motion(robot: Robot, motion: Motion, task: Task, give_up_at_contact: bool = False
-                 ) -> PathClearance | None:
+def check_motion(robot: Robot, motion: Motion | Branch, task: Task,
+                 give_up_at_contact: bool = False) -> PathClearance | None:
     """Check ``motion`` of ``robot`` for collisions with itself, its payload and ``task``'s cell.
 
     Every sample is checked and every interval between samples certified (module doc).
@@ -163,22 +172,23 @@ def check_motion(robot: Robot, motion: Motion, task: Task, give_up_at_contact: b
 
     Args:
         robot: the robot.
-        motion: its planned motion.
+        motion: its planned motion (or a :class:`~dynsim.motion.plan.Branch`, before its
+            Motion is built: the check reads the joint path q, q̇ only).
         task: the task (its obstacles).
         give_up_at_contact: return None as soon as a sample is found in contact (for a
             motion that is dropped if it collides: its contacts are not measured); a motion
             with no sample in contact is checked in full all the same.
     """
-    key = (robot, motion, task)
-    for seen, result in _MEMO:
-        if all(a is b for a, b in zip(seen, key, strict=True)):
-            return result
+    result = _CHECKS.get((robot, motion, task))
+    if result is not None:
+        return result
     result = _sweep(robot, motion, collision_scene(robot, motion, task), give_up_at_contact)
-    if result is None:
-        return None
-    _MEMO.append((key, result))
-    del _MEMO[:-_MEMO_SIZE]
-    return result
+    return None if result is None else _CHECKS.put((robot, motion, task), result)
+
+
+def remember(robot: Robot, motion: Motion, task: Task, result: PathClearance) -> None:
+    """Keep ``result`` as the check of ``motion`` (that of the branch it was built from)."""
+    _CHECKS.put((robot, motion, task), result)
 
 
 def collision_reasons(robot: Robot, motion: Motion, task: Task) -> list[dict]:
@@ -195,8 +205,8 @@ def min_clearance_m(robot: Robot, motion: Motion, task: Task) -> float | None:
     return check_motion(robot, motion, task).min_clearance_m
 
 
-def _sweep(robot: Robot, motion: Motion, scene: CollisionScene, give_up_at_contact: bool = False
-           ) -> PathClearance | None:
+def _sweep(robot: Robot, motion: Motion | Branch, scene: CollisionScene,
+           give_up_at_contact: bool = False) -> PathClearance | None:
     n_pairs, samples = len(scene.pairs), len(motion.t)
     if n_pairs == 0:
         return PathClearance(robot.name, motion.task, (), None, None, 0, 0, samples,
@@ -235,8 +245,8 @@ def _sweep(robot: Robot, motion: Motion, scene: CollisionScene, give_up_at_conta
     return _result(robot, motion, scene, known, extra)
 
 
-def _refine(robot: Robot, motion: Motion, scene: CollisionScene, doubtful: list[tuple[int, int]],
-            step: np.ndarray) -> list[tuple[int, float, float]]:
+def _refine(robot: Robot, motion: Motion | Branch, scene: CollisionScene,
+            doubtful: list[tuple[int, int]], step: np.ndarray) -> list[tuple[int, float, float]]:
     """Bisect the uncertified intervals; (pair, time, distance) of every contact found."""
     found = []
     for p, k in doubtful:
@@ -259,11 +269,11 @@ def _refine(robot: Robot, motion: Motion, scene: CollisionScene, doubtful: list[
     return found
 
 
-def _time(motion: Motion, k: int, f: float) -> float:
+def _time(motion: Motion | Branch, k: int, f: float) -> float:
     return float(motion.t[k] + f * (motion.t[k + 1] - motion.t[k]))
 
 
-def _distance_at(robot: Robot, motion: Motion, scene: CollisionScene, p: int, k: int,
+def _distance_at(robot: Robot, motion: Motion | Branch, scene: CollisionScene, p: int, k: int,
                  f: float) -> float:
     q = motion.q[k] + f * (motion.q[k + 1] - motion.q[k])
     scene.place(robot.pinocchio.to_pin_q(q))
@@ -299,7 +309,7 @@ def _exact_minimum(scene: CollisionScene, q_pin: np.ndarray, bound: np.ndarray,
                 known[p][k] = scene.distance(p)
 
 
-def _result(robot: Robot, motion: Motion, scene: CollisionScene, known: list[dict],
+def _result(robot: Robot, motion: Motion | Branch, scene: CollisionScene, known: list[dict],
             extra: list[tuple[int, float, float]]) -> PathClearance:
     t = motion.t
     contacts = []

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from dynsim._memo import IdentityMemo
 from dynsim.errors import ShapeError, SpecError
 from dynsim.fields import rigid_pose
 from dynsim.motion.drive import Drive
@@ -203,8 +204,18 @@ def cartesian_path(task: Task, time_scale: float = 1.0) -> CartesianPath:
             :meth:`CartesianPath.time_scaled`.
 
     Returns:
-        The sampled :class:`CartesianPath`.
+        The sampled :class:`CartesianPath` (the same object for the same task: a placement
+        search or a sweep plans one task at many bases; its arrays are read-only).
     """
+    path = _PATHS.lookup((task,), lambda: _sampled(task))
+    return path if time_scale == 1.0 else path.time_scaled(time_scale)
+
+
+#: The last tasks' paths, keyed by the task.
+_PATHS = IdentityMemo(16)
+
+
+def _sampled(task: Task) -> CartesianPath:
     if task.cycles * len(task.waypoints) > MAX_SAMPLES:
         raise SpecError(task.source, "cycles", f"{task.cycles} cycles of {len(task.waypoints)} "
                         f"waypoints: at most {MAX_SAMPLES:,} samples are allowed")
@@ -231,14 +242,13 @@ def cartesian_path(task: Task, time_scale: float = 1.0) -> CartesianPath:
     if not pieces:  # every waypoint the same: one sample at rest
         pieces.append(_dwell(task.waypoints[0], 0, 0.0, 0.0, period))
     cat = {key: np.concatenate([p[key] for p in pieces]) for key in pieces[0]}
-    path = CartesianPath(
+    return CartesianPath(
         t=cat["t"], poses=cat["poses"], twist=cat["twist"], accel=cat["accel"], r=cat["r"],
         rd=cat["rd"], rdd=cat["rdd"], segment=cat["segment"], at_rest=cat["at_rest"],
         output=cat["output"], waypoint_ids=ids,
         waypoint_times=np.array(times), segment_times=np.array(spans).reshape(-1, 2),
         drives=drives,
     ).with_tool(task.tool)
-    return path if time_scale == 1.0 else path.time_scaled(time_scale)
 
 
 #: Most samples a sampled path may have (a guard against a mistyped period or duration).

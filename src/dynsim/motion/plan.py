@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -137,8 +138,23 @@ def plans(robot: Robot, task: Task, base: np.ndarray | None = None,
           seed: np.ndarray | None = None, gravity=GRAVITY) -> Iterator[Motion]:
     """The motions of ``task`` on every IK branch that carries through, nearest ``seed`` first.
 
-    Each is computed only when asked for (:func:`~dynsim.motion.follow.path_branches`,
-    :func:`~dynsim.motion.redundant.redundant_branches`); arguments as :func:`plan`.
+    Each is computed only when asked for (:func:`branches`); arguments as :func:`plan`.
+
+    Raises:
+        UnreachableError: (on the first ``next``) no branch carries through.
+    """
+    for branch in branches(robot, task, base, seed, gravity):
+        yield branch.motion()
+
+
+def branches(robot: Robot, task: Task, base: np.ndarray | None = None,
+             seed: np.ndarray | None = None, gravity=GRAVITY) -> Iterator[Branch]:
+    """The IK branches of ``task`` that carry through, nearest ``seed`` first, as :class:`Branch`.
+
+    Each is solved only when asked for (:func:`~dynsim.motion.follow.path_branches`,
+    :func:`~dynsim.motion.redundant.redundant_branches`); its :class:`Motion` is built only
+    by :meth:`Branch.motion` (a branch dropped for a collision never needs its q̈, Jacobian
+    conditioning or pose errors). Arguments as :func:`plan`.
 
     Raises:
         UnreachableError: (on the first ``next``) no branch carries through.
@@ -146,47 +162,75 @@ def plans(robot: Robot, task: Task, base: np.ndarray | None = None,
     base = task.base_for(robot.name) if base is None else np.asarray(base, float)
     path = cartesian_path(task).in_frame(base)
     if robot.dof > 6:  # the self-motion must be the integral of the rates: integrate them
-        branches = redundant_branches(robot, path, seed)
+        joint_paths = redundant_branches(robot, path, seed)
     else:
-        branches = path_branches(robot, path.poses, path.t, seed)
+        joint_paths = path_branches(robot, path.poses, path.t, seed)
     payload = (Payload(task.payload_mass, task.payload_com, task.payload_inertia)
                if task.payload_mass > 0 else None)
-    for q in branches:
-        yield _motion(robot, task, path, base, q, payload, gravity)
+    for q in joint_paths:
+        yield Branch(robot, task, path, base, q, payload, gravity)
 
 
-def _motion(robot: Robot, task: Task, path: CartesianPath, base: np.ndarray, q: np.ndarray,
-            payload: Payload | None, gravity) -> Motion:
-    """The Motion of joint path ``q`` along ``path``: its rates by the chain rule in r."""
-    state = robot.state(q)
-    jac = state.jacobian
-    dq_dr, d2q_dr2 = _path_derivatives(state, q, path)
-    qd = dq_dr * path.rd[:, None]  # the chain rule: the joint path is a function of r
-    qdd = dq_dr * path.rdd[:, None] + d2q_dr2 * (path.rd**2)[:, None]
-    err = ik.pose_error(state.flange, path.poses)
-    return Motion(robot=robot.name, task=task.name, t=path.t, poses=path.poses, q=q, qd=qd,
-                  qdd=qdd, conditioning=_conditioning(jac, robot.characteristic_length),
-                  manipulability=manipulability(jac, robot.characteristic_length),
-                  base=base, gravity=base[:3, :3].T @ np.asarray(gravity, float),
-                  payload=payload, ik_error=np.abs(err).max(axis=1),
-                  moving_time=float(np.sum(path.segment_times[:, 1] - path.segment_times[:, 0])),
-                  segment=np.where(path.at_rest, -1, path.segment), r=path.r, rd=path.rd,
-                  rdd=path.rdd, dq_dr=dq_dr, d2q_dr2=d2q_dr2, output=path.output,
-                  segment_times=path.segment_times)
+class Branch:
+    """One IK branch of a task: its joint path and rates, and its :class:`Motion` on demand.
 
+    The attributes are what a collision check reads (those of the Motion, same names).
 
-def _path_derivatives(state: ArmState, q: np.ndarray,
-                      path: CartesianPath) -> tuple[np.ndarray, np.ndarray]:
-    """q′ = dq/dr and q″ = d²q/dr² of the planned joint path, (T, n); zero at rest.
-
-    From the flange path's dX/dr and d²X/dr² by :func:`joint_rates` (for a redundant arm
-    with the null-space pull toward the start per unit of r, the law the joint path is
-    integrated with, so q′ and q″ are exact derivatives of the planned q(r)).
+    Attributes:
+        robot, task: names.
+        t: sample times [s], (T,).
+        q, qd: joint positions and velocities along the path, (T, n) (q̇ by the chain rule
+            in r, exactly the Motion's).
+        base: robot base pose in the work cell, (4, 4).
+        payload: the payload held at the flange, or None.
     """
-    dx, d2x = path.path_derivatives()
-    first, second = joint_rates(state, q, dx, d2x, rest=q[0])
-    rest = path.at_rest[:, None]
-    return np.where(rest, 0.0, first), np.where(rest, 0.0, second)
+
+    def __init__(self, robot: Robot, task: Task, path: CartesianPath, base: np.ndarray,
+                 q: np.ndarray, payload: Payload | None, gravity) -> None:
+        self._robot, self._task, self._path, self._gravity = robot, task, path, gravity
+        self.robot, self.task, self.t, self.q = robot.name, task.name, path.t, q
+        self.base, self.payload = base, payload
+        self._state = robot.state(q)
+        self._dx, self._d2x = path.path_derivatives()
+        self._rates = _first_rates(self._state, q, self._dx, rest=q[0])
+        self._rest = path.at_rest[:, None]
+        self.qd = np.where(self._rest, 0.0, self._rates.qd) * path.rd[:, None]
+        self._motion: Motion | None = None
+
+    def motion(self) -> Motion:
+        """The :class:`Motion` of this branch, built once.
+
+        q̈ by the chain rule in r, the conditioning and manipulability of the reach-scaled
+        Jacobian, the IK pose errors.
+        """
+        if self._motion is None:
+            self._motion = self._build()
+        return self._motion
+
+    def _build(self) -> Motion:
+        robot, path, state, q = self._robot, self._path, self._state, self.q
+        jac = state.jacobian
+        # q′ = dq/dr and q″ = d²q/dr² of the planned joint path (zero at rest), from the
+        # flange path's dX/dr and d²X/dr² (for a redundant arm with the null-space pull
+        # toward the start per unit of r, the law the joint path is integrated with, so q′
+        # and q″ are exact derivatives of the planned q(r))
+        dq_dr = np.where(self._rest, 0.0, self._rates.qd)
+        d2q_dr2 = np.where(self._rest, 0.0, _second_rates(state, self._rates, self._dx,
+                                                          self._d2x))
+        qdd = dq_dr * path.rdd[:, None] + d2q_dr2 * (path.rd**2)[:, None]
+        err = ik.pose_error(state.flange, path.poses)
+        return Motion(robot=robot.name, task=self.task, t=path.t, poses=path.poses, q=q,
+                      qd=self.qd, qdd=qdd,
+                      conditioning=_conditioning(jac, robot.characteristic_length),
+                      manipulability=manipulability(jac, robot.characteristic_length),
+                      base=self.base, gravity=self.base[:3, :3].T @ np.asarray(self._gravity,
+                                                                               float),
+                      payload=self.payload, ik_error=np.abs(err).max(axis=1),
+                      moving_time=float(np.sum(path.segment_times[:, 1]
+                                               - path.segment_times[:, 0])),
+                      segment=np.where(path.at_rest, -1, path.segment), r=path.r, rd=path.rd,
+                      rdd=path.rdd, dq_dr=dq_dr, d2q_dr2=d2q_dr2, output=path.output,
+                      segment_times=path.segment_times)
 
 
 def joint_rates(state: ArmState, q: np.ndarray, twist: np.ndarray, accel: np.ndarray,
@@ -209,26 +253,46 @@ def joint_rates(state: ArmState, q: np.ndarray, twist: np.ndarray, accel: np.nda
         rest: preferred joint vector of a redundant arm, (n,).
         gain: null-space gain k [1/s, or per unit of r] (default :data:`NULL_SPACE_GAIN`).
     """
-    jac = state.jacobian
-    pinv = ik.pseudo_inverse(jac)
+    rates = _first_rates(state, q, twist, rest, gain)
+    return rates.qd, _second_rates(state, rates, twist, accel)
+
+
+class _Rates(NamedTuple):
+    """q̇ of :func:`joint_rates` and what its q̈ reuses (the null-space terms None for n <= 6)."""
+
+    qd: np.ndarray
+    pinv: np.ndarray
+    null: np.ndarray | None
+    z: np.ndarray | None
+    gain: float
+
+
+def _first_rates(state: ArmState, q: np.ndarray, twist: np.ndarray,
+                 rest: np.ndarray | None = None, gain: float | None = None) -> _Rates:
+    pinv = ik.pseudo_inverse(state.jacobian)
     qd = (pinv @ twist[..., None])[..., 0]
     n = q.shape[-1]
-    if n <= 6:
-        jac_dot = state.jacobian_dot(qd)
-        qdd = (pinv @ (accel - (jac_dot @ qd[..., None])[..., 0])[..., None])[..., 0]
-        return qd, qdd
     k = NULL_SPACE_GAIN if gain is None else gain
-    null = np.eye(n) - pinv @ jac
+    if n <= 6:
+        return _Rates(qd, pinv, None, None, k)
+    null = np.eye(n) - pinv @ state.jacobian
     z = k * (np.asarray(rest, float) - q)
-    qd = qd + (null @ z[..., None])[..., 0]
+    return _Rates(qd + (null @ z[..., None])[..., 0], pinv, null, z, k)
+
+
+def _second_rates(state: ArmState, rates: _Rates, twist: np.ndarray,
+                  accel: np.ndarray) -> np.ndarray:
+    jac, pinv, qd = state.jacobian, rates.pinv, rates.qd
     jac_dot = state.jacobian_dot(qd)
+    if rates.null is None:
+        return (pinv @ (accel - (jac_dot @ qd[..., None])[..., 0])[..., None])[..., 0]
     jt, jdt = np.swapaxes(jac, 1, 2), np.swapaxes(jac_dot, 1, 2)
     y = np.linalg.inv(jac @ jt)
     pinv_dot = jdt @ y - pinv @ (jac_dot @ jt + jac @ jdt) @ y
     null_dot = -(pinv_dot @ jac + pinv @ jac_dot)
-    qdd = pinv_dot @ twist[..., None] + pinv @ accel[..., None] + null_dot @ z[..., None] \
-        + null @ (-k * qd)[..., None]
-    return qd, qdd[..., 0]
+    qdd = pinv_dot @ twist[..., None] + pinv @ accel[..., None] + null_dot @ rates.z[..., None] \
+        + rates.null @ (-rates.gain * qd)[..., None]
+    return qdd[..., 0]
 
 
 def _conditioning(jac: np.ndarray, length: float) -> np.ndarray:
