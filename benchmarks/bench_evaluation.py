@@ -9,7 +9,8 @@ measured on:
 
 * ``compare`` of the whole catalog on the default task, each robot at its fixed base,
   compute only: <= 0.6 s (CPU time, best of --repeat, models loaded beforehand);
-* one evaluation of a 6-DOF arm (UR5) at a given base: <= 30 ms;
+* one evaluation of a 6-DOF arm (UR5) at a given base: <= 30 ms (a new base each run, so
+  nothing that depends on the base is reused);
 * ``dynsim compare`` with every output (figures, report, CSVs), a fresh process: <= 4 s
   wall;
 * hand Newton–Euler / the ``pin.rnea`` loop per sample at T = 10,000: <= 0.5, and per
@@ -24,6 +25,7 @@ machine is (the load average is printed).
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 import shutil
 import subprocess
@@ -65,6 +67,15 @@ def rnea_loop(robot, samples: int, seed: int = 0):
     return loop, (q, qd, qdd)
 
 
+def placements(base: np.ndarray):
+    """Bases 0.1 mm apart along x, each a new array: what depends on the base (the path in
+    its frame, the IK, the collision scene) is computed for each, as in a placement search."""
+    for k in itertools.count():
+        moved = base.copy()
+        moved[0, 3] += 1e-4 * k
+        yield moved
+
+
 def line(label: str, seconds: float, unit: float, target: str) -> str:
     text = f"{label:58s} {seconds:9.4f} s {seconds / unit:8.2f} units"
     return f"{text}   target {target}" if target else text
@@ -91,14 +102,15 @@ def main() -> None:
     print(line(f"compare, {len(robots)} robots, default task, compute (CPU)", t_compare, unit,
                "<= 0.6 s"))
 
-    base = task.base_for("ur5")
-    t_eval = best_cpu(lambda: evaluate(ur5, task, base=base), args.repeat)
-    print(line("one evaluation, UR5 at its base (CPU)", t_eval, unit, "<= 0.030 s"))
+    bases = placements(task.base_for("ur5"))
+    t_eval = best_cpu(lambda: evaluate(ur5, task, base=next(bases)), args.repeat)
+    print(line("one evaluation, UR5 at a new base (CPU)", t_eval, unit, "<= 0.030 s"))
     for label, options in (("without the time-optimal timing", {"optimal": False}),
                            ("without the collision check", {"collisions": False}),
                            ("kinematics and dynamics only",
                             {"optimal": False, "collisions": False})):
-        t_part = best_cpu(lambda o=options: evaluate(ur5, task, base=base, **o), args.repeat)
+        t_part = best_cpu(lambda o=options: evaluate(ur5, task, base=next(bases), **o),
+                          args.repeat)
         print(line(f"  the same, {label}", t_part, unit, ""))
 
     for name in ("ur5", "puma560", "panda"):

@@ -131,18 +131,8 @@ def collision_scene(robot: Robot, motion: Motion | Branch, task: Task) -> Collis
     """The robot, the motion's payload and the task's obstacles, in the robot's base frame.
 
     Returns a :class:`~dynsim.geometry.collision_pinocchio_backend.CollisionScene`
-    (Pinocchio is imported here, not when this module is); the same one for the same robot,
-    task, base array and payload (the branches of one evaluation share them).
+    (Pinocchio is imported here, not when this module is).
     """
-    key = (robot, task, motion.base, motion.payload)
-    return _SCENES.lookup(key, lambda: _scene(robot, motion, task))
-
-
-#: The last scenes, keyed by (robot, task, base, payload).
-_SCENES = IdentityMemo(4)
-
-
-def _scene(robot: Robot, motion: Motion | Branch, task: Task) -> CollisionScene:
     from dynsim.geometry import collision_pinocchio_backend as backend
 
     arm = robot.pinocchio
@@ -160,6 +150,9 @@ def _scene(robot: Robot, motion: Motion | Branch, task: Task) -> CollisionScene:
 
 #: The last checks, keyed by (robot, motion, task).
 _CHECKS = IdentityMemo(16)
+#: The last scenes, keyed by (robot, task, base, payload): the branches of one evaluation
+#: share them.
+_SCENES = IdentityMemo(4)
 
 
 def check_motion(robot: Robot, motion: Motion | Branch, task: Task,
@@ -182,7 +175,9 @@ def check_motion(robot: Robot, motion: Motion | Branch, task: Task,
     result = _CHECKS.get((robot, motion, task))
     if result is not None:
         return result
-    result = _sweep(robot, motion, collision_scene(robot, motion, task), give_up_at_contact)
+    scene = _SCENES.lookup((robot, task, motion.base, motion.payload),
+                           lambda: collision_scene(robot, motion, task))
+    result = _sweep(robot, motion, scene, give_up_at_contact)
     return None if result is None else _CHECKS.put((robot, motion, task), result)
 
 
