@@ -21,6 +21,7 @@ a smaller value than the smallest one found.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -214,27 +215,33 @@ def _sweep(robot: Robot, motion: Motion | Branch, scene: CollisionScene,
     bound = np.vstack([np.zeros((1, n_pairs)), np.cumsum(step, axis=0)]).T.copy()  # ∫V dt
     known: list[dict[int, float]] = [{} for _ in range(n_pairs)]  # sample -> distance
     schedule: dict[int, list[int]] = {0: list(range(n_pairs))}  # sample -> pairs due
-    unchecked = np.zeros(n_pairs, dtype=bool)  # interval [k-1, k] not yet certified
+    unchecked = [False] * n_pairs  # interval [k-1, k] not yet certified
     doubtful = []  # (pair, k): interval [k, k+1] that needs bisection
+    rows, distance, last = list(bound), scene.distance, samples - 1
     for k in range(samples):
         now = schedule.pop(k, None)
         if not now:
             continue
         scene.place(q_pin[k])
         for p in now:
-            d = scene.distance(p)
+            d = distance(p)
             if d <= 0 and give_up_at_contact:
                 return None
-            known[p][k] = d
-            if unchecked[p] and d > 0 and 0 < known[p][k - 1] \
-                    and known[p][k - 1] + d <= step[k - 1, p]:
+            seen = known[p]
+            seen[k] = d
+            if unchecked[p] and d > 0 and 0 < seen[k - 1] and seen[k - 1] + d <= step[k - 1, p]:
                 doubtful.append((p, k - 1))
             # the last sample the bound keeps clear, starting d apart at k
-            reach = int(bound[p].searchsorted(bound[p, k] + d)) - 1
+            row = rows[p]
+            reach = int(row.searchsorted(row[k] + d)) - 1
             unchecked[p] = d > 0 and reach <= k
-            nxt = k + 1 if d <= 0 or reach <= k else min(reach, samples - 1)
-            if k < samples - 1:
-                schedule.setdefault(nxt, []).append(p)
+            if k < last:
+                nxt = k + 1 if d <= 0 or reach <= k else min(reach, last)
+                due = schedule.get(nxt)
+                if due is None:
+                    schedule[nxt] = [p]
+                else:
+                    due.append(p)
     extra = _refine(robot, motion, scene, doubtful, step)
     _exact_minimum(scene, q_pin, bound, known)
     return _result(robot, motion, scene, known, extra)
@@ -284,24 +291,30 @@ def _exact_minimum(scene: CollisionScene, q_pin: np.ndarray, bound: np.ndarray,
     ``bound`` (P, T)), and so at least (d_a + d_b − (B_b − B_a)) / 2 over the whole gap.
     """
     while True:
-        best = min(min(k.values()) for k in known if k)
-        todo: dict[int, list[int]] = {}
-        for p, values in enumerate(known):
-            ks = np.fromiter(sorted(values), dtype=int)
-            ds = np.array([values[k] for k in ks])
-            b = bound[p]
-            gap_low = (ds[:-1] + ds[1:] - (b[ks[1:]] - b[ks[:-1]])) / 2
-            for i in np.flatnonzero((gap_low < best) & (np.diff(ks) > 1)):
-                s = np.arange(ks[i] + 1, ks[i + 1])
-                low = np.maximum(ds[i] - (b[s] - b[ks[i]]), ds[i + 1] - (b[ks[i + 1]] - b[s]))
-                for k in s[low < best]:
-                    todo.setdefault(int(k), []).append(p)
-        if not todo:
+        count = [len(values) for values in known]
+        pair = np.repeat(np.arange(len(known)), count)
+        ks = np.fromiter(itertools.chain.from_iterable(known), dtype=int, count=len(pair))
+        ds = np.fromiter(itertools.chain.from_iterable(v.values() for v in known), dtype=float,
+                         count=len(pair))
+        order = np.lexsort((ks, pair))  # by pair, then sample
+        pair, ks, ds = pair[order], ks[order], ds[order]
+        best, b = ds.min(), bound[pair, ks]
+        gap_low = (ds[:-1] + ds[1:] - (b[1:] - b[:-1])) / 2
+        gaps = np.flatnonzero((pair[1:] == pair[:-1]) & (gap_low < best) & (np.diff(ks) > 1))
+        inside = ks[gaps + 1] - ks[gaps] - 1  # samples strictly inside each gap
+        gap = np.repeat(gaps, inside)
+        s = ks[gap] + 1 + np.arange(len(gap)) - np.repeat(np.cumsum(inside) - inside, inside)
+        bs = bound[pair[gap], s]
+        low = np.maximum(ds[gap] - (bs - b[gap]), ds[gap + 1] - (b[gap + 1] - bs))
+        todo = np.flatnonzero(low < best)
+        if not todo.size:
             return
-        for k, pairs in sorted(todo.items()):
-            scene.place(q_pin[k])
-            for p in pairs:
-                known[p][k] = scene.distance(p)
+        placed = -1
+        for k, p in sorted(zip(s[todo].tolist(), pair[gap[todo]].tolist(), strict=True)):
+            if k != placed:
+                scene.place(q_pin[k])
+                placed = k
+            known[p][k] = scene.distance(p)
 
 
 def _result(robot: Robot, motion: Motion | Branch, scene: CollisionScene, known: list[dict],

@@ -167,8 +167,22 @@ def branches(robot: Robot, task: Task, base: np.ndarray | None = None,
         joint_paths = path_branches(robot, path.poses, path.t, seed)
     payload = (Payload(task.payload_mass, task.payload_com, task.payload_inertia)
                if task.payload_mass > 0 else None)
+    setting = _Setting(robot, task, path, base, payload, gravity, *path.path_derivatives())
     for q in joint_paths:
-        yield Branch(robot, task, path, base, q, payload, gravity)
+        yield Branch(setting, q)
+
+
+class _Setting(NamedTuple):
+    """What the branches of one task at one base share (dX/dr, d²X/dr²: (T, 6))."""
+
+    robot: Robot
+    task: Task
+    path: CartesianPath
+    base: np.ndarray
+    payload: Payload | None
+    gravity: np.ndarray | tuple
+    dx: np.ndarray
+    d2x: np.ndarray
 
 
 class Branch:
@@ -185,14 +199,12 @@ class Branch:
         payload: the payload held at the flange, or None.
     """
 
-    def __init__(self, robot: Robot, task: Task, path: CartesianPath, base: np.ndarray,
-                 q: np.ndarray, payload: Payload | None, gravity) -> None:
-        self._robot, self._task, self._path, self._gravity = robot, task, path, gravity
-        self.robot, self.task, self.t, self.q = robot.name, task.name, path.t, q
-        self.base, self.payload = base, payload
-        self._state = robot.state(q)
-        self._dx, self._d2x = path.path_derivatives()
-        self._rates = _first_rates(self._state, q, self._dx, rest=q[0])
+    def __init__(self, setting: _Setting, q: np.ndarray) -> None:
+        self._setting, path = setting, setting.path
+        self.robot, self.task, self.t, self.q = setting.robot.name, setting.task.name, path.t, q
+        self.base, self.payload = setting.base, setting.payload
+        self._state = setting.robot.state(q)
+        self._rates = _first_rates(self._state, q, setting.dx, rest=q[0])
         self._rest = path.at_rest[:, None]
         self.qd = np.where(self._rest, 0.0, self._rates.qd) * path.rd[:, None]
         self._motion: Motion | None = None
@@ -208,23 +220,23 @@ class Branch:
         return self._motion
 
     def _build(self) -> Motion:
-        robot, path, state, q = self._robot, self._path, self._state, self.q
-        jac = state.jacobian
+        setting, state, q = self._setting, self._state, self.q
+        robot, path, jac = setting.robot, setting.path, state.jacobian
         # q′ = dq/dr and q″ = d²q/dr² of the planned joint path (zero at rest), from the
         # flange path's dX/dr and d²X/dr² (for a redundant arm with the null-space pull
         # toward the start per unit of r, the law the joint path is integrated with, so q′
         # and q″ are exact derivatives of the planned q(r))
         dq_dr = np.where(self._rest, 0.0, self._rates.qd)
-        d2q_dr2 = np.where(self._rest, 0.0, _second_rates(state, self._rates, self._dx,
-                                                          self._d2x))
+        d2q_dr2 = np.where(self._rest, 0.0, _second_rates(state, self._rates, setting.dx,
+                                                          setting.d2x))
         qdd = dq_dr * path.rdd[:, None] + d2q_dr2 * (path.rd**2)[:, None]
         err = ik.pose_error(state.flange, path.poses)
         return Motion(robot=robot.name, task=self.task, t=path.t, poses=path.poses, q=q,
                       qd=self.qd, qdd=qdd,
                       conditioning=_conditioning(jac, robot.characteristic_length),
                       manipulability=manipulability(jac, robot.characteristic_length),
-                      base=self.base, gravity=self.base[:3, :3].T @ np.asarray(self._gravity,
-                                                                               float),
+                      base=self.base,
+                      gravity=self.base[:3, :3].T @ np.asarray(setting.gravity, float),
                       payload=self.payload, ik_error=np.abs(err).max(axis=1),
                       moving_time=float(np.sum(path.segment_times[:, 1]
                                                - path.segment_times[:, 0])),
