@@ -28,8 +28,13 @@ MAX_YAML_BYTES = 4 << 20
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that refuses duplicate keys and alias bombs."""
+#: libyaml's parser where PyYAML was built with it (10× faster), else the pure-Python one;
+#: both with ``safe_load``'s constructor.
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _StrictLoader(_SafeLoader):
+    """``yaml.safe_load``'s loader that refuses duplicate keys and alias bombs."""
 
     def get_single_node(self) -> Node | None:
         node = super().get_single_node()
