@@ -70,7 +70,7 @@ MODULES: dict[str, list[str]] = {
     "motion/profiles.py": ["test_profiles.py"],
     "motion/drive.py": ["test_drive.py"],
     "motion/cartesian.py": ["test_cartesian*.py"],
-    "motion/plan.py": ["test_plan*.py"],
+    "motion/plan.py": ["test_plan*.py", "test_metrics_contracts.py"],
     "motion/summary.py": ["test_cli_motion.py"],
     "motion/follow.py": ["test_follow*.py", "test_plan.py", "test_redundant*.py"],
     "motion/redundant.py": ["test_redundant*.py", "test_plan.py"],
@@ -86,6 +86,8 @@ MODULES: dict[str, list[str]] = {
     "evaluation/ranking.py": ["test_ranking.py", "test_evaluation_edges*.py"],
     "evaluation/payload.py": ["test_evaluation.py", "test_evaluation_edges*.py",
                               "test_payload*.py"],
+    # collisions: the sweep that certifies a motion clear, and its contacts
+    "geometry/collisions.py": ["test_collisions*.py"],
     # the platform: kinematics, dynamics, spec check
     "stewart/geometry.py": ["test_stewart_geometry*.py", "test_stewart_jacobian.py",
                             "test_stewart_spec.py", "test_stewart_demand.py"],

@@ -22,6 +22,7 @@ import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 from typing import Any
 
 from dynsim.errors import DynsimError
@@ -125,13 +126,28 @@ def _thread_pools(api: str = "blas") -> Any:
 
 
 def idle_cores() -> int:
-    """Cores not busy with other work: the core count less the load average of others."""
+    """Cores not busy with other work now: the core count less the other runnable processes.
+
+    The runnable count is the kernel's at this instant (``/proc/loadavg``); the 1-minute
+    load average stands in where there is none, though it still counts work that ended
+    seconds ago (a second run right after a first would see the first). At least 1.
+    """
     cores = os.cpu_count() or 1
+    others = _other_runnable()
+    return cores if others is None else max(1, min(cores, round(cores - others)))
+
+
+def _other_runnable(stat: str = "/proc/loadavg") -> float | None:
+    """Processes runnable now besides this one, or the load average, or None if neither."""
     try:
-        load = os.getloadavg()[0]
+        running = Path(stat).read_text().split()[3].split("/")[0]
+        return max(0, int(running) - 1)  # this process is running: it reads the file
+    except (OSError, IndexError, ValueError):
+        pass
+    try:
+        return max(0.0, os.getloadavg()[0] - 1.0)
     except (AttributeError, OSError):  # no load average on this system
-        return cores
-    return max(1, min(cores, round(cores - load + 1.0)))  # + 1: this process is in the load
+        return None
 
 
 def fork_map(func: Callable[[Any], Any], items: Sequence[Any],
