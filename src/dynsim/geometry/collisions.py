@@ -289,32 +289,32 @@ def _exact_minimum(scene: CollisionScene, q_pin: np.ndarray, bound: np.ndarray,
     Between two computed samples a and b of a pair, a sample s is at least
     max(d_a − (B_s − B_a), d_b − (B_b − B_s)) apart (B: the accumulated speed bound,
     ``bound`` (P, T)), and so at least (d_a + d_b − (B_b − B_a)) / 2 over the whole gap.
+    One pass settles it: in a gap that lower bound falls then rises, so the samples below
+    the least distance are one run, all computed; a sample left out keeps the side that
+    held it above (the same numbers), and the least distance only falls.
     """
-    while True:
-        count = [len(values) for values in known]
-        pair = np.repeat(np.arange(len(known)), count)
-        ks = np.fromiter(itertools.chain.from_iterable(known), dtype=int, count=len(pair))
-        ds = np.fromiter(itertools.chain.from_iterable(v.values() for v in known), dtype=float,
-                         count=len(pair))
-        order = np.lexsort((ks, pair))  # by pair, then sample
-        pair, ks, ds = pair[order], ks[order], ds[order]
-        best, b = ds.min(), bound[pair, ks]
-        gap_low = (ds[:-1] + ds[1:] - (b[1:] - b[:-1])) / 2
-        gaps = np.flatnonzero((pair[1:] == pair[:-1]) & (gap_low < best) & (np.diff(ks) > 1))
-        inside = ks[gaps + 1] - ks[gaps] - 1  # samples strictly inside each gap
-        gap = np.repeat(gaps, inside)
-        s = ks[gap] + 1 + np.arange(len(gap)) - np.repeat(np.cumsum(inside) - inside, inside)
-        bs = bound[pair[gap], s]
-        low = np.maximum(ds[gap] - (bs - b[gap]), ds[gap + 1] - (b[gap + 1] - bs))
-        todo = np.flatnonzero(low < best)
-        if not todo.size:
-            return
-        placed = -1
-        for k, p in sorted(zip(s[todo].tolist(), pair[gap[todo]].tolist(), strict=True)):
-            if k != placed:
-                scene.place(q_pin[k])
-                placed = k
-            known[p][k] = scene.distance(p)
+    count = [len(values) for values in known]
+    pair = np.repeat(np.arange(len(known)), count)
+    ks = np.fromiter(itertools.chain.from_iterable(known), dtype=int, count=len(pair))
+    ds = np.fromiter(itertools.chain.from_iterable(v.values() for v in known), dtype=float,
+                     count=len(pair))
+    order = np.lexsort((ks, pair))  # by pair, then sample
+    pair, ks, ds = pair[order], ks[order], ds[order]
+    best, b = ds.min(), bound[pair, ks]
+    gap_low = (ds[:-1] + ds[1:] - (b[1:] - b[:-1])) / 2
+    gaps = np.flatnonzero((pair[1:] == pair[:-1]) & (gap_low < best) & (np.diff(ks) > 1))
+    inside = ks[gaps + 1] - ks[gaps] - 1  # samples strictly inside each gap
+    gap = np.repeat(gaps, inside)
+    s = ks[gap] + 1 + np.arange(len(gap)) - np.repeat(np.cumsum(inside) - inside, inside)
+    bs = bound[pair[gap], s]
+    low = np.maximum(ds[gap] - (bs - b[gap]), ds[gap + 1] - (b[gap + 1] - bs))
+    todo = np.flatnonzero(low < best)
+    placed = -1
+    for k, p in sorted(zip(s[todo].tolist(), pair[gap[todo]].tolist(), strict=True)):
+        if k != placed:
+            scene.place(q_pin[k])
+            placed = k
+        known[p][k] = scene.distance(p)
 
 
 def _result(robot: Robot, motion: Motion | Branch, scene: CollisionScene, known: list[dict],
