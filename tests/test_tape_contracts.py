@@ -37,12 +37,11 @@ def test_a_compiled_tape_computes_what_was_recorded_on_every_block(name):
     neg = -y  # an output that is itself a negation stays one
     program = tape.compile([expression(x, y), neg], size=5)
     rng = np.random.default_rng(0)
-    for _ in range(2):  # the buffers are reused from one block to the next
-        a, b = rng.normal(size=5), rng.normal(size=5)
-        program.inputs["x"][:] = a
-        program.inputs["y"][:] = b
-        out, negated = program.run()
-        np.testing.assert_allclose(out, expression(a, b), rtol=0, atol=1e-15)
+    for count in (12, 3):  # blocks of 5, 5 and 2, then one short block: buffers reused
+        a, b = rng.normal(size=count), rng.normal(size=count)
+        out, negated = program.run(np.array([a, b]))
+        np.testing.assert_array_equal(out, expression(a, b))  # the same operations: same bits
+        np.testing.assert_array_equal(np.signbit(negated), np.signbit(-b))
         np.testing.assert_array_equal(negated, -b)
 
 
@@ -55,9 +54,16 @@ def test_a_number_is_never_taken_for_the_negation_in_the_slot_of_that_number():
     shifted = x + 2.0  # the number 2.0, not slot 2
     scaled = tape.record(np.multiply, 3.0, n)  # a number times a negation, that order
     program = tape.compile([shifted, product, scaled], size=3)
-    program.inputs["x"][:] = [1.0, 2.0, 3.0]
-    program.inputs["y"][:] = [10.0, 20.0, 30.0]
-    out = program.run()
+    out = program.run(np.array([[1.0, 2.0, 3.0], [10.0, 20.0, 30.0]]))
     np.testing.assert_array_equal(out[0], [3.0, 4.0, 5.0])
     np.testing.assert_array_equal(out[1], [-10.0, -40.0, -90.0])
     np.testing.assert_array_equal(out[2], [-30.0, -60.0, -90.0])
+
+
+def test_a_number_and_its_negative_zero_are_two_numbers():
+    tape = Tape()
+    x = tape.input("x")
+    program = tape.compile([x * 0.0, x * -0.0, x - 0.0], size=4)
+    out = program.run(np.array([[1.0, 2.0, -3.0]]))
+    np.testing.assert_array_equal(np.signbit(out), [[False, False, True], [True, True, False],
+                                                    [False, False, True]])

@@ -36,6 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from dynsim._jit import compiled
+
 #: Bound on |u| = |r̈| of every stage [1/s²] (toppra's seidel wrapper's variable bound).
 U_BOUND = 1e8
 
@@ -44,16 +46,6 @@ A_TINY = 1e-10
 
 #: Newton steps allowed for one end of a controllable set (a few are used).
 MAX_STEPS = 60
-
-
-def _compiled(function):
-    """``function`` compiled by numba, cached on disk where a cache folder can be written."""
-    import numba
-
-    try:
-        return numba.njit(cache=True)(function)
-    except RuntimeError:  # no writable place for numba's cache: compile in each process
-        return numba.njit(function)
 
 
 def _u_range(a, b, c, x, two_delta, lo_next, hi_next):
@@ -161,11 +153,11 @@ def _forward(a, b, c, sets, r):
     return xs
 
 
-_u_range = _compiled(_u_range)
-_x_bounds = _compiled(_x_bounds)
-_x_end = _compiled(_x_end)
-_controllable_sets = _compiled(_controllable_sets)
-_forward = _compiled(_forward)
+_u_range = compiled(_u_range)
+_x_bounds = compiled(_x_bounds)
+_x_end = compiled(_x_end)
+_controllable_sets = compiled(_controllable_sets)
+_forward = compiled(_forward)
 
 
 def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarray,

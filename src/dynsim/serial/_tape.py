@@ -4,13 +4,19 @@ The Newton–Euler recursion over a chain is the same sequence of elementwise pr
 sums for every block of samples; only the numbers change. :class:`Tape` records that
 sequence by running the computation once on :class:`Value` placeholders, gives each
 intermediate result a buffer (reused as soon as the value is no longer needed, so a few
-dozen cache-sized buffers serve hundreds of operations), and replays it with numpy's
-``out=`` on each block: no Python logic and no new arrays per operation.
+dozen cache-sized buffers serve hundreds of operations), and replays it block by block in
+one compiled loop (numba): no Python and no new arrays per operation, so a call on a few
+samples costs ~20 µs instead of ~0.3 ms of numpy calls.
 """
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
+
+from dynsim._jit import compiled
 
 
 class Value:
@@ -66,15 +72,18 @@ class Tape:
         return Value(self, self.slots - 1)
 
     def compile(self, outputs: list[Value], size: int) -> Program:
-        """A program computing ``outputs`` for blocks of at most ``size`` samples.
+        """A program computing ``outputs`` in blocks of ``size`` samples.
 
-        Negations are folded into the sums and products that use them, operations whose
-        results the outputs do not need are dropped, and each result gets a buffer freed
-        by a value used for the last time, its own operand's if that dies there (inputs
-        keep theirs).
+        Negations are folded into the sums and products that use them (the rest become
+        products with −1, the same bits), operations whose results the outputs do not need
+        are dropped, every number gets a buffer of its own filled with it, and each result
+        gets a buffer freed by a value used for the last time, its own operand's if that
+        dies there (inputs and numbers keep theirs).
         """
         keep = {v.slot for v in outputs}
-        self.ops = _fold_negations(self.ops, keep)
+        self.ops = [(np.multiply, (operands[0], -1.0), result) if ufunc is np.negative
+                    else (ufunc, operands, result)
+                    for ufunc, operands, result in _fold_negations(self.ops, keep)]
         needed, ops = set(keep), []
         for ufunc, operands, result in reversed(self.ops):
             if result in needed:
@@ -87,17 +96,31 @@ class Tape:
                 if isinstance(x, int):
                     last[x] = k
         buffer_of = {slot: k for k, slot in enumerate(self.inputs.values())}
-        count, free = len(buffer_of), []
+        numbers = {}  # (number, its sign: −0.0 is not 0.0 here) -> its buffer
+        for _, operands, _ in self.ops:
+            for x in operands:
+                if isinstance(x, float):
+                    numbers.setdefault(_number(x), len(buffer_of) + len(numbers))
+        fixed = len(buffer_of) + len(numbers)
+        count, free = fixed, []
         for k, (_, operands, result) in enumerate(self.ops):
             for x in set(operands):  # an operand used for the last time lends its buffer
                 if isinstance(x, int) and last[x] == k and x not in keep \
-                        and buffer_of[x] >= len(self.inputs):
+                        and buffer_of[x] >= fixed:
                     free.append(buffer_of[x])
             if free:  # elementwise, so the result may overwrite an operand in place
                 buffer_of[result] = free.pop()
             else:
                 buffer_of[result], count = count, count + 1
-        return Program(self, buffer_of, np.empty((count, size)), [v.slot for v in outputs])
+        buffers = np.empty((count, size))
+        for (x, _), row in numbers.items():
+            buffers[row] = x
+        steps = np.array([(UFUNCS.index(ufunc), *(buffer_of[x] if isinstance(x, int)
+                                                  else numbers[_number(x)] for x in operands),
+                           buffer_of[result]) for ufunc, operands, result in self.ops],
+                         dtype=np.int64).reshape(-1, 4)
+        return Program(steps, buffers, [buffer_of[slot] for slot in self.inputs.values()],
+                       [buffer_of[v.slot] for v in outputs])
 
 
 def _fold_negations(ops: list[tuple], keep: set[int]) -> list[tuple]:
@@ -129,28 +152,81 @@ def _fold_negations(ops: list[tuple], keep: set[int]) -> list[tuple]:
     return out
 
 
-class Program:
-    """A compiled :class:`Tape`: fill its inputs, then :meth:`run` it on one block of samples.
+def _number(x: float) -> tuple[float, float]:
+    return x, math.copysign(1.0, x)
 
-    The operations are bound to their buffers once; every block has the buffers' length
-    (a shorter last block leaves stale numbers in the tail, computed and ignored).
+
+class Program:
+    """A compiled :class:`Tape`: :meth:`run` it on inputs of any length, block by block.
+
+    Attributes:
+        steps: per operation, (ufunc of :data:`UFUNCS`, operand buffer, operand buffer,
+            result buffer), (K, 4).
+        buffers: one row per buffer, each a block long (numbers' rows hold them).
+        inputs, outputs: the buffers of the inputs (in the order of :meth:`Tape.input`)
+            and of the outputs.
     """
 
-    def __init__(self, tape: Tape, buffer_of: dict[int, int], buffers: np.ndarray,
+    def __init__(self, steps: np.ndarray, buffers: np.ndarray, inputs: list[int],
                  outputs: list[int]) -> None:
-        rows = list(buffers)
-        self.inputs = {name: rows[buffer_of[slot]] for name, slot in tape.inputs.items()}
-        self.outputs = [rows[buffer_of[slot]] for slot in outputs]
-        self.steps = [(ufunc, tuple(rows[buffer_of[x]] if isinstance(x, int) else x
-                                    for x in operands), rows[buffer_of[result]])
-                      for ufunc, operands, result in tape.ops]
+        self.steps, self.buffers = steps, buffers
+        self.inputs = np.array(inputs, dtype=np.int64)
+        self.outputs = np.array(outputs, dtype=np.int64)
 
-    def run(self) -> list[np.ndarray]:
-        """Evaluate on the filled inputs (:attr:`inputs`, name -> buffer).
+    def run(self, inputs: np.ndarray) -> np.ndarray:
+        """The outputs, (outputs, T), of the inputs (inputs, T), in the order recorded."""
+        out = np.empty((len(self.outputs), inputs.shape[1]))
+        _replay_compiled()(self.steps, self.buffers, self.inputs, self.outputs,
+                           np.ascontiguousarray(inputs, dtype=float), out)
+        return out
 
-        Returns:
-            The outputs, the internal buffers themselves (valid until the next run).
-        """
-        for ufunc, operands, out in self.steps:
-            ufunc(*operands, out=out)
-        return self.outputs
+
+#: The operations a program runs, by their index in its steps (binary, elementwise).
+UFUNCS = (np.multiply, np.add, np.subtract)
+
+
+def _apply(op: int, x: np.ndarray, y: np.ndarray, out: np.ndarray) -> None:
+    """The elementwise x · y, x + y or x − y (``op`` 0, 1, 2) into ``out`` (may be x or y)."""
+    UFUNCS[op](x, y, out=out)
+
+
+def _apply_loop(op, x, y, out):
+    """:func:`_apply` as numba compiles it: one loop over the samples, no ufunc call."""
+    def apply(op, x, y, out):
+        if op == 0:
+            for j in range(len(out)):
+                out[j] = x[j] * y[j]
+        elif op == 1:
+            for j in range(len(out)):
+                out[j] = x[j] + y[j]
+        else:
+            for j in range(len(out)):
+                out[j] = x[j] - y[j]
+    return apply
+
+
+def _replay(steps, buffers, inputs, outputs, values, out):
+    """Run ``steps`` over ``values`` (inputs, T) block by block into ``out`` (outputs, T)."""
+    count, size = values.shape[1], buffers.shape[1]
+    for start in range(0, count, size):
+        m = min(size, count - start)
+        for k in range(len(inputs)):
+            buffers[inputs[k], :m] = values[k, start:start + m]
+        for k in range(len(steps)):
+            _apply(steps[k, 0], buffers[steps[k, 1]][:m], buffers[steps[k, 2]][:m],
+                   buffers[steps[k, 3]][:m])
+        for k in range(len(outputs)):
+            out[k, start:start + m] = buffers[outputs[k], :m]
+
+
+@functools.cache
+def _replay_compiled():
+    """:func:`_replay` compiled, numba imported on first use.
+
+    Without numba's JIT (as in the mutation runs) it runs as Python, each step one ufunc
+    call over the block.
+    """
+    from numba.extending import overload
+
+    overload(_apply, jit_options={"cache": True})(_apply_loop)
+    return compiled(_replay)

@@ -54,16 +54,12 @@ def motor_torques(chain: Chain, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
     return chain.armature * qdd + chain.viscous * qd + coulomb_friction(chain, qd)
 
 
-#: Samples per block of the recursion: each block's arrays stay in the CPU cache, so a long
+#: Samples per block of the recursion: each block's buffers stay in the CPU cache, so a long
 #: batch runs at the speed of a short one.
-CHUNK = 4096
-
-#: Batches of at least this many samples run the recursion recorded once and replayed per
-#: block into reused buffers; smaller ones run it directly (recording would cost more).
-RECORD_FROM = 256
+CHUNK = 1024
 
 #: Compiled recursions kept per thread (a few chains × motion patterns) [-].
-PROGRAMS_KEPT = 8
+PROGRAMS_KEPT = 16
 
 _Vec = tuple  # three components, each a (T,) array, a float, or None (structurally zero)
 
@@ -152,8 +148,9 @@ def rnea(
     (:func:`~dynsim.serial.chain.z_aligned`). Vectors are held component by component, each
     component one array over the samples, and every product with the chain's constant
     rotations, offsets and inertias is written out term by term with its zero terms left
-    out, so a step is a handful of numpy operations over all samples. Samples are taken in
-    blocks of :data:`CHUNK`.
+    out, so a step is a handful of elementwise operations over all samples: recorded once
+    per chain and pattern of moving joints (:mod:`dynsim.serial._tape`) and replayed by a
+    compiled loop over blocks of :data:`CHUNK` samples.
 
     Args:
         chain: the serial chain.
@@ -172,13 +169,8 @@ def rnea(
     qdd = as_joint_array(chain, np.broadcast_to(qdd, q.shape), "qdd")
     g = check_gravity(gravity)
     bodies, bodies_key = _prepared(chain, payload)
-    qt, qdt, qddt = (np.ascontiguousarray(np.atleast_2d(x).T) for x in (q, qd, qdd))  # (n, T)
-    if qt.shape[1] < RECORD_FROM:
-        taus = _recursion(bodies, chain.prismatic, list(qt), list(np.cos(qt)), list(np.sin(qt)),
-                          [_samples(x) for x in qdt], [_samples(x) for x in qddt], g)
-        tau = np.array([np.broadcast_to(0.0 if x is None else x, qt.shape[1]) for x in taus])
-    else:
-        tau = _replayed(bodies, bodies_key, chain.prismatic, qt, qdt, qddt, g)
+    qt, qdt, qddt = (np.atleast_2d(x).T for x in (q, qd, qdd))  # (n, T)
+    tau = _replayed(bodies, bodies_key, chain.prismatic, qt, qdt, qddt, g)
     tau = tau.T.reshape(q.shape)
     if motor:
         tau = tau + motor_torques(chain, qd, qdd)
@@ -187,34 +179,19 @@ def rnea(
 
 def _replayed(bodies: list[tuple], bodies_key: str, prismatic: np.ndarray, qt: np.ndarray,
               qdt: np.ndarray, qddt: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """τ (n, T) by the recursion recorded once (:mod:`dynsim.serial._tape`), run per block."""
-    n, count = qt.shape
-    blocks = -(-count // CHUNK)
-    size = -(-count // blocks)  # equal blocks, each at most CHUNK
+    """τ (n, T) by the recursion recorded once (:mod:`dynsim.serial._tape`) and replayed."""
     moving = tuple(bool(x.any()) for x in qdt)
     accelerating = tuple(bool(x.any()) for x in qddt)
-    program, present, constant = _program(bodies, bodies_key,
-                                          tuple(bool(p) for p in prismatic), moving,
-                                          accelerating, tuple(g.tolist()), size)
-    buffers = program.inputs
+    slides = tuple(bool(p) for p in prismatic)
+    program, present, constant = _program(bodies, bodies_key, slides, moving, accelerating,
+                                          tuple(g.tolist()))
+    turns = ~np.asarray(slides, bool)
+    inputs = np.concatenate([qt[~turns], np.cos(qt[turns]), np.sin(qt[turns]),
+                             qdt[list(moving)], qddt[list(accelerating)]])  # as recorded
     tau = np.zeros(qt.shape)
     for i, value in constant.items():  # a τ that no joint variable enters (a sliding joint)
         tau[i] = value
-    for start in range(0, count, size):
-        block = slice(start, start + size)
-        m = len(qt[0, block])
-        for i in range(n):
-            if prismatic[i]:
-                buffers[f"q{i}"][:m] = qt[i, block]
-            else:
-                np.cos(qt[i, block], out=buffers[f"c{i}"][:m])
-                np.sin(qt[i, block], out=buffers[f"s{i}"][:m])
-            if moving[i]:
-                buffers[f"v{i}"][:m] = qdt[i, block]
-            if accelerating[i]:
-                buffers[f"a{i}"][:m] = qddt[i, block]
-        for i, values in zip(present, program.run(), strict=True):
-            tau[i, block] = values[:m]
+    tau[present] = program.run(inputs)
     return tau
 
 
@@ -223,9 +200,8 @@ _PROGRAMS = threading.local()
 
 
 def _program(bodies: list[tuple], bodies_key: str, prismatic: tuple, moving: tuple,
-             accelerating: tuple, g: tuple, size: int
-             ) -> tuple[Program, list[int], dict[int, float]]:
-    """The recursion recorded and compiled for blocks of ``size``.
+             accelerating: tuple, g: tuple) -> tuple[Program, list[int], dict[int, float]]:
+    """The recursion recorded and compiled for blocks of :data:`CHUNK` samples.
 
     Kept per thread for the same chain constants, pattern of moving joints and gravity, so
     repeated calls (the parts of a torque split, a batch cut into calls) record it once.
@@ -233,7 +209,7 @@ def _program(bodies: list[tuple], bodies_key: str, prismatic: tuple, moving: tup
     Returns:
         (the program, the joints whose τ it computes, the joints whose τ is a constant).
     """
-    key = (bodies_key, prismatic, moving, accelerating, g, size)
+    key = (bodies_key, prismatic, moving, accelerating, g)
     cache = _PROGRAMS.__dict__.setdefault("programs", OrderedDict())
     if key in cache:
         cache.move_to_end(key)
@@ -249,7 +225,7 @@ def _program(bodies: list[tuple], bodies_key: str, prismatic: tuple, moving: tup
                       np.array(g))
     present = [i for i, x in enumerate(taus) if isinstance(x, Value)]
     constant = {i: x for i, x in enumerate(taus) if x is not None and not isinstance(x, Value)}
-    cache[key] = (tape.compile([taus[i] for i in present], size), present, constant)
+    cache[key] = (tape.compile([taus[i] for i in present], CHUNK), present, constant)
     if len(cache) > PROGRAMS_KEPT:
         cache.popitem(last=False)
     return cache[key]
@@ -293,11 +269,6 @@ def _bodies(zc) -> list[tuple]:
         out.append((rot.tolist(), rot.T.tolist(), _constant(pos), float(mass),
                     _constant(mass * com), _snap(origin_inertia).tolist(), _constant(rot[:, 2])))
     return out
-
-
-def _samples(x: np.ndarray) -> np.ndarray | None:
-    """A joint's per-sample values, or None when they are all zero (their terms drop out)."""
-    return x if x.any() else None
 
 
 def _recursion(bodies: list[tuple], prismatic: np.ndarray, slide: list, cos: list, sin: list,
