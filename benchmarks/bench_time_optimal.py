@@ -50,7 +50,7 @@ def segment_problems(robot, motion) -> list[tuple]:
     grids = _topp.path_grids(motion)
     problems = []
     for grid, co in zip(grids, dyn.coefficients(grids), strict=True):
-        dq = grid.points()[1]
+        dq = grid.points[1]
         zero = np.zeros_like(co.v)
         problems.append(_topp.stage_problem(grid, co, (zero, zero), np.tile(dyn.torque,
                         (len(dq), 1)), np.tile(dyn.speed, (len(dq), 1)), dq))

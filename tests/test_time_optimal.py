@@ -175,16 +175,17 @@ def test_a_limit_the_coefficients_miss_is_tightened_until_held(solved):
     robot, ev, _ = solved("ur5")
 
     class Stricter(_topp.PathDynamics):
-        def ratios(self, grid, x, u, backend="hand"):
-            torque, speed = super().ratios(grid, x, u, backend)
-            torque[..., 1] *= 1.2
-            return torque, speed
+        def ratios(self, checks, backend="hand"):
+            ratios = super().ratios(checks, backend)
+            for torque, _ in ratios:
+                torque[..., 1] *= 1.2
+            return ratios
 
     dyn, plain = Stricter(robot, ev.motion, False, 1.0), _topp.PathDynamics(robot, ev.motion,
                                                                             False, 1.0)
     grid = _topp.path_grids(ev.motion)[2]
     co = dyn.coefficients([grid])[0]
-    loose, strict = _topp.retime(grid, co, plain), _topp.retime(grid, co, dyn)
+    (loose,), (strict,) = _topp.retime([grid], [co], plain), _topp.retime([grid], [co], dyn)
     assert loose.tightenings == 0 and strict.tightenings >= 1
     assert strict.torque_ratio.max() <= 1 + 1e-9  # the stricter check, held
     assert strict.torque_ratio[..., 1].max() >= 1 - 1e-3  # and binding

@@ -214,9 +214,9 @@ def test_the_pinocchio_check_sees_a_hand_model_that_is_wrong(robot_by_name, repe
     assert best.limit_ratio["pinocchio"] < 1.0 - 1e-3
     grid = _topp.path_grids(planned)[0]
     dyn = _topp.PathDynamics(heavy, planned, False, 1.0)
-    solved = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
-    checked = dyn.ratios(grid, solved.x, solved.u, "pinocchio")
-    true = _topp.PathDynamics(slow, planned, False, 1.0).ratios(grid, solved.x, solved.u)
+    (solved,) = _topp.retime([grid], dyn.coefficients([grid]), dyn)
+    (checked,) = dyn.ratios([(grid, solved.x, solved.u)], "pinocchio")
+    (true,) = _topp.PathDynamics(slow, planned, False, 1.0).ratios([(grid, solved.x, solved.u)])
     for a, b in zip(checked, true, strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
 
@@ -233,7 +233,7 @@ def test_the_interval_midpoints_are_the_path_s_own(robot_by_name, task):
     fine = dynsim.plan(ur5, replace(task, sample_period=task.sample_period / 2))
     hits = 0
     for grid in _topp.path_grids(coarse):
-        q, dq, d2q = (x[len(grid.r):] for x in grid.points())  # the midpoints
+        q, dq, d2q = (x[len(grid.r):] for x in grid.points)  # the midpoints
         mid = 0.5 * (grid.r[:-1] + grid.r[1:])
         sel = np.flatnonzero(fine.segment == grid.segment)
         at = np.clip(np.searchsorted(fine.r[sel], mid), 0, len(sel) - 1)

@@ -53,7 +53,7 @@ def test_a_double_integrator_is_turned_in_its_bang_bang_time(setting, spacing):
     grid = _grid(r, q0)
     dyn = _topp.PathDynamics(robot, motion, False, 1.0)
     (co,) = dyn.coefficients([grid])
-    sol = _topp.retime(grid, co, dyn)
+    (sol,) = _topp.retime([grid], [co], dyn)
     assert sol.durations.sum() == pytest.approx(exact, rel=2e-7)
     torque, speed = sol.torque_ratio, sol.speed_ratio
     assert torque[..., -1].max() <= 1.0 and torque[..., -1].max() == pytest.approx(1.0, abs=2e-7)
@@ -102,7 +102,7 @@ def test_coulomb_friction_slows_the_start_and_speeds_the_braking(setting, robot_
     grid = _grid(np.linspace(0.0, 1.0, 201), q0)
     dyn = _topp.PathDynamics(rough, motion, True, 1.0)
     (co,) = dyn.coefficients([grid])
-    sol = _topp.retime(grid, co, dyn)
+    (sol,) = _topp.retime([grid], [co], dyn)
     inertia, limit = rough.mass_matrix(q0)[-1, -1], rough.effort_limits[-1]
     per = inertia * TURN  # torque per unit r̈
     expected = _one_joint_optimum(grid.r, (limit - tc) / per, (limit + tc) / per,

@@ -8,7 +8,8 @@
   the start or before the arrival (friction on).
 - ``retime``: None when the arm cannot be held at rest at an end; a solve that stops
   inside the segment is no traversal; at most MAX_SOLVES solves; the tightening count; the
-  same answer in any torque unit.
+  same answer in any torque unit; the segments checked together, one batch per round,
+  each settling as it would alone; None before any solve when a segment cannot be held.
 - ``path_grids``: the gridpoints of a planned multi-segment motion and the Taylor start of
   a later segment.
 """
@@ -77,7 +78,7 @@ def test_stage_rows_are_the_check_samples_limit_ratios(puma):
     x_max = rng.uniform(1.0, 4.0, 2 * count + 1)
     a, b, c = _topp._stage_rows(grid, co, friction, limit, x_max)
     assert not (a[-1].any() or b[-1].any() or c[-1].any())  # x_N = 0 is set: no rows
-    q, dq, d2q = grid.points()
+    q, dq, d2q = grid.points
     xs = _topp.points_x(x)
     for s in range(count):
         u = u_all[s]
@@ -103,7 +104,7 @@ def _worst_ratio(robot, motion, grid, x, stage):
     count = len(grid.r) - 1
     u = (x[stage + 1] - x[stage]) / (2 * (grid.r[stage + 1] - grid.r[stage]))
     at = np.r_[stage, stage + 1, count + 1 + stage]  # its gridpoints, its midpoint
-    q, dq, d2q = (v[at] for v in grid.points())
+    q, dq, d2q = (v[at] for v in grid.points)
     xs = _topp.points_x(x)[at][:, None]
     tau = [_torque(robot, motion, q, dq * np.sqrt(xs), dq * u + d2q * xs)]
     ends = np.isin(at, [0, count])
@@ -120,7 +121,7 @@ def test_the_timing_is_tight_no_gridpoint_can_go_faster(puma):
     profile is the pointwise largest feasible one, so none can be faster."""
     robot, motion, grid = puma
     dyn = _topp.PathDynamics(robot, motion, True, 1.0)
-    sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    (sol,) = _topp.retime([grid], dyn.coefficients([grid]), dyn)
     count = len(grid.r) - 1
     assert max(_worst_ratio(robot, motion, grid, sol.x, s) for s in range(count)) <= 1.0
     for i in range(1, count):
@@ -135,7 +136,7 @@ def test_no_traversal_when_the_arm_cannot_be_held_at_rest_at_an_end(puma):
     rest at the arrival. A limit between the two is held on the way but not at rest."""
     robot, motion, grid = puma
     count = len(grid.r) - 1
-    q, dq, _ = grid.points()
+    q, dq, _ = grid.points
     at_rest = _torque(robot, motion, grid.q[[0, count]], 0.0, 0.0)
     moving = _just_moving(robot, motion, q, dq, 0.0)
     held = np.maximum(np.abs(at_rest[0]), np.abs(moving).max(axis=0))
@@ -149,7 +150,7 @@ def test_no_traversal_when_the_arm_cannot_be_held_at_rest_at_an_end(puma):
         limits[j] = scale
         weak = robot.with_limits(effort_limits=limits)
         dyn = _topp.PathDynamics(weak, motion, True, 1.0)
-        sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+        sol = _topp.retime([grid], dyn.coefficients([grid]), dyn)
         assert (sol is not None) == traversable
 
 
@@ -170,7 +171,7 @@ def test_the_timing_does_not_depend_on_the_torque_unit(puma):
     results = []
     for arm in (robot, _scaled(robot, 1e3)):
         dyn = _topp.PathDynamics(arm, bare, True, 1.0)
-        results.append(_topp.retime(grid, dyn.coefficients([grid])[0], dyn))
+        results += _topp.retime([grid], dyn.coefficients([grid]), dyn)
     one, milli = results
     assert one.friction_iterations > 2  # the viscous friction takes a few Newton steps
     assert milli.friction_iterations == one.friction_iterations
@@ -224,7 +225,7 @@ def test_a_solve_that_stops_inside_the_segment_is_no_traversal(monkeypatch, turn
 
     calls = _recording(monkeypatch, stall)
     with pytest.raises(ConvergenceError, match="TOPP-RA found no traversal"):
-        _topp.retime(grid, co, dyn)
+        _topp.retime([grid], [co], dyn)
     assert len(calls) == 1
 
 
@@ -232,7 +233,7 @@ def test_no_traversal_raises(monkeypatch, turn):
     grid, dyn, co, _ = turn
     calls = _recording(monkeypatch, lambda got: None)
     with pytest.raises(ConvergenceError, match="TOPP-RA found no traversal") as err:
-        _topp.retime(grid, co, dyn)
+        _topp.retime([grid], [co], dyn)
     assert len(calls) == 1 and err.value.iterations == 1
     assert str(err.value).startswith("ur5: segment 0: ") and "(solve 1)" in str(err.value)
 
@@ -245,13 +246,13 @@ class _Failing(_topp.PathDynamics):
         super().__init__(*args)
         self.times, self.worst, self.calls = times, worst, 0
 
-    def ratios(self, grid, x, u, backend="hand"):
+    def ratios(self, checks, backend="hand"):
         self.calls += 1
-        torque, speed = super().ratios(grid, x, u, backend)
+        ((torque, speed),) = super().ratios(checks, backend)
         factor = 1.5**self.calls if self.calls <= self.times else 1.0
         if self.worst is not None and self.calls == 1:
             factor = self.worst / max(torque.max(), speed.max())
-        return torque * factor, speed * factor
+        return [(torque * factor, speed * factor)]
 
 
 @pytest.mark.parametrize(("excess", "tightenings"), [(0.5, 0), (2.0, 1)])
@@ -260,14 +261,14 @@ def test_an_excess_within_limit_tol_is_accepted(turn, excess, tightenings):
     over tightens the limits once."""
     grid, plain, co, motion = turn
     dyn = _Failing(plain.robot, motion, False, 1.0, worst=1 + excess * _topp.LIMIT_TOL)
-    sol = _topp.retime(grid, co, dyn)
+    (sol,) = _topp.retime([grid], [co], dyn)
     assert (sol.tightenings, dyn.calls) == (tightenings, tightenings + 1)
 
 
 def test_the_tightenings_are_counted(turn):
     grid, plain, co, motion = turn
     dyn = _Failing(plain.robot, motion, False, 1.0, times=3)
-    sol = _topp.retime(grid, co, dyn)
+    (sol,) = _topp.retime([grid], [co], dyn)
     assert (sol.tightenings, dyn.calls, sol.friction_iterations) == (3, 4, 1)
     assert sol.torque_ratio.max() <= 1 + 1e-9  # the last check passed as it was
 
@@ -276,9 +277,72 @@ def test_at_most_max_solves(turn):
     grid, plain, co, motion = turn
     dyn = _Failing(plain.robot, motion, False, 1.0, times=10**6)
     with pytest.raises(ConvergenceError, match="did not settle in 40 TOPP-RA solves") as err:
-        _topp.retime(grid, co, dyn)
+        _topp.retime([grid], [co], dyn)
     assert dyn.calls == _topp.MAX_SOLVES == err.value.iterations == 40
     assert str(err.value).startswith("ur5: segment 0: the time-optimal timing")
+
+
+class _StricterOn(_topp.PathDynamics):
+    """Records the segments of every batch of checks; segment ``segment``'s torques 20 %
+    higher on its first ``times`` checks (as a mismodelled drive would give)."""
+
+    def __init__(self, *args, segment: int, times: int) -> None:
+        super().__init__(*args)
+        self.segment, self.times, self.batches, self.seen = segment, times, [], 0
+
+    def ratios(self, checks, backend="hand"):
+        self.batches.append([grid.segment for grid, _, _ in checks])
+        ratios = super().ratios(checks, backend)
+        for (grid, _, _), (torque, _) in zip(checks, ratios, strict=True):
+            if grid.segment == self.segment:
+                self.seen += 1
+                torque *= 1.2 if self.seen <= self.times else 1.0
+        return ratios
+
+
+def test_the_segments_are_checked_together_and_each_settles_as_alone(robot_by_name):
+    """Three segments solved at once: every round of checks is one batch of the hand path,
+    of the segments not yet settled (the middle one, checked stricter twice, re-solves
+    while the others are done), and each segment's answer is the one it has solved alone,
+    to the bit."""
+    ur5 = robot_by_name("ur5")
+    motion = dynsim.plan(ur5, dynsim.load_task("default"))
+    grids = _topp.path_grids(motion)[:3]
+    middle = grids[1].segment
+
+    def dynamics():
+        return _StricterOn(ur5, motion, True, 1.0, segment=middle, times=2)
+
+    dyn = dynamics()
+    together = _topp.retime(grids, dyn.coefficients(grids), dyn)
+    segments = [g.segment for g in grids]
+    assert dyn.batches == [segments, [middle], [middle]]
+    assert [s.tightenings for s in together] == [0, 2, 0]
+    for grid, sol in zip(grids, together, strict=True):
+        alone = dynamics()
+        (single,) = _topp.retime([grid], alone.coefficients([grid]), alone)
+        for field in ("x", "u", "viscous", "torque_ratio", "speed_ratio"):
+            np.testing.assert_array_equal(getattr(sol, field), getattr(single, field))
+        assert (sol.friction_iterations, sol.tightenings) == (single.friction_iterations,
+                                                              single.tightenings)
+
+
+def test_no_segment_is_solved_when_a_later_one_cannot_be_held(robot_by_name):
+    """A shoulder torque limit that holds the first segment's static torques but not those
+    of the segment that needs the most: no traversal of the motion (None), found before
+    any segment is solved or checked."""
+    ur5 = robot_by_name("ur5")
+    motion = dynsim.plan(ur5, dynsim.load_task("default"))
+    grids = _topp.path_grids(motion)
+    held = [np.abs(np.vstack([co.c, co.rest])[:, 1]).max()
+            for co in _topp.PathDynamics(ur5, motion, True, 1.0).coefficients(grids)]
+    assert held[0] < max(held)
+    limits = ur5.effort_limits.copy()
+    limits[1] = 0.5 * (held[0] + max(held))
+    dyn = _StricterOn(ur5.with_limits(effort_limits=limits), motion, True, 1.0, segment=-1,
+                      times=0)
+    assert _topp.retime(grids, dyn.coefficients(grids), dyn) is None
+    assert dyn.batches == []
 
 
 def test_an_interval_where_no_limit_is_active_is_not_counted(turn):
@@ -291,7 +355,7 @@ def test_an_interval_where_no_limit_is_active_is_not_counted(turn):
     q = start.q[0] + r[:, None] * step
     index = np.arange(4)
     grid = _topp.PathGrid(0, r, q, np.tile(step, (4, 1)), np.zeros_like(q), index, index, 0)
-    sol = _topp.retime(grid, dyn.coefficients([grid])[0], dyn)
+    (sol,) = _topp.retime([grid], dyn.coefficients([grid]), dyn)
     assert sol.u[1] == pytest.approx(0.0, abs=1e-6 * abs(sol.u[0]))
     assert _active_share([sol]) == pytest.approx(0.8, rel=1e-6)
 
@@ -350,7 +414,7 @@ def test_the_binding_limit_is_the_longest_active_over_all_segments(turn):
     """Two segments: in the first (20 intervals) the last joint's torque is active, in the
     second (2 intervals) the first joint's speed: the first is active the longest."""
     grid, dyn, co, _ = turn
-    sol = _topp.retime(grid, co, dyn)
+    (sol,) = _topp.retime([grid], [co], dyn)
     n = dyn.robot.dof
     second = replace(sol, x=sol.x[:3], u=sol.u[:2], spans=sol.spans[:2],
                      torque_ratio=np.zeros((3, 2, n)), speed_ratio=np.zeros((3, 2, n)))

@@ -20,7 +20,9 @@ of another LP solver, ~1e-8 of a limit, toppra's in the tests) never shows as an
 
 from __future__ import annotations
 
+from collections.abc import Generator
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -71,8 +73,11 @@ class PathGrid:
     point: np.ndarray
     start: int
 
+    @cached_property
     def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """q, q′, q″ at the gridpoints then the interval midpoints in r, each (2N+1, n).
+
+        Computed once per grid (not to be written to).
 
         At the midpoints, the quintic matching q, q′, q″ at both ends of an interval of
         length h (error O(h⁶) in q, O(h⁵) in q′, O(h⁴) in q″):
@@ -211,7 +216,7 @@ class PathDynamics:
         the inertial torque of q̈ = q′ at rest, ``inverse_dynamics(q, 0, q′)`` without
         gravity (friction is off at q̇ = 0).
         """
-        pts = [g.points() for g in grids]
+        pts = [g.points for g in grids]
         q, dq, d2q = (np.vstack([p[k] for p in pts]) for k in range(3))
         parts = self.robot.torque_parts(q, dq, d2q, **self._kw)
         zero = np.zeros_like(q)
@@ -225,31 +230,31 @@ class PathDynamics:
                             len(grids))
         return [Coefficients(*co) for co in zip(*split, rest, strict=True)]
 
-    def ratios(self, grid: PathGrid, x: np.ndarray, u: np.ndarray, backend: str = "hand"
-               ) -> tuple[np.ndarray, np.ndarray]:
-        """|τ|/τ_max and |q̇|/q̇_max at the check samples of a retimed segment, each (3, N, n).
+    def ratios(self, checks: list[tuple[PathGrid, np.ndarray, np.ndarray]],
+               backend: str = "hand") -> list[tuple[np.ndarray, np.ndarray]]:
+        """|τ|/τ_max and |q̇|/q̇_max at the check samples of retimed segments, each (3, N, n).
 
-        Rows: the leaving side of gridpoint i, the arriving side of gridpoint i + 1, the
-        midpoint of interval i; all with the interval's u. The torques are recomputed by
-        ``backend`` from q̇ = q′ṙ, q̈ = q′u + q″x.
+        ``checks``: (grid, x, u) of each segment, all in one batch of ``backend``'s inverse
+        dynamics. Rows: the leaving side of gridpoint i, the arriving side of gridpoint
+        i + 1, the midpoint of interval i; all with the interval's u. The torques are
+        recomputed from q̇ = q′ṙ, q̈ = q′u + q″x.
         """
-        q, qd, qdd = check_states(grid, x, u)
-        tau = self.torques(q, qd, qdd, backend)
-        shape = (3, len(u), q.shape[1])
-        return ((np.abs(tau) / self.torque).reshape(shape),
-                (np.abs(qd) / self.speed).reshape(shape))
-
-    def worst_ratio(self, grids: list[PathGrid], solutions: list[Retimed], backend: str) -> float:
-        """The largest |τ|/τ_max or |q̇|/q̇_max at the check samples of every segment.
-
-        The same samples as :meth:`ratios`, all segments in one batch (0 without any).
-        """
-        if not grids:
-            return 0.0
-        states = [check_states(g, s.x, s.u) for g, s in zip(grids, solutions, strict=True)]
+        if not checks:
+            return []
+        states = [check_states(*check) for check in checks]
         q, qd, qdd = (np.vstack([st[k] for st in states]) for k in range(3))
         tau = self.torques(q, qd, qdd, backend)
-        return float(max((np.abs(tau) / self.torque).max(), (np.abs(qd) / self.speed).max()))
+        cuts = np.cumsum([len(st[0]) for st in states])[:-1]
+        shapes = [(3, len(u), q.shape[1]) for _, _, u in checks]
+        return [((np.abs(t) / self.torque).reshape(shape), (np.abs(v) / self.speed).reshape(shape))
+                for t, v, shape in zip(np.split(tau, cuts), np.split(qd, cuts), shapes,
+                                       strict=True)]
+
+    def worst_ratio(self, grids: list[PathGrid], solutions: list[Retimed], backend: str) -> float:
+        """The largest of :meth:`ratios` over every segment (0 without any)."""
+        ratios = self.ratios([(g, s.x, s.u) for g, s in zip(grids, solutions, strict=True)],
+                             backend)
+        return max((float(max(t.max(), v.max())) for t, v in ratios), default=0.0)
 
 
 def check_states(grid: PathGrid, x: np.ndarray, u: np.ndarray
@@ -259,7 +264,7 @@ def check_states(grid: PathGrid, x: np.ndarray, u: np.ndarray
     In the order of :meth:`PathDynamics.ratios`: the leaving sides of gridpoints 0 … N−1,
     the arriving sides of 1 … N, the midpoints; all with their interval's u.
     """
-    q, dq, d2q = grid.points()
+    q, dq, d2q = grid.points
     count = len(u)
     rows = np.r_[np.arange(count), np.arange(1, count + 1), count + 1 + np.arange(count)]
     xs = points_x(x)[rows][:, None]
@@ -267,11 +272,47 @@ def check_states(grid: PathGrid, x: np.ndarray, u: np.ndarray
     return q[rows], dq[rows] * np.sqrt(xs), dq[rows] * us + d2q[rows] * xs
 
 
-def retime(grid: PathGrid, co: Coefficients, dyn: PathDynamics) -> Retimed | None:
-    """The time-optimal x(r) of one segment, or None if it cannot be traversed.
+def retime(grids: list[PathGrid], cos: list[Coefficients], dyn: PathDynamics
+           ) -> list[Retimed] | None:
+    """The time-optimal x(r) of each segment, or None if one of them cannot be traversed.
 
     None when the static torque alone (gravity, payload weight, Coulomb friction) reaches
-    a limit somewhere on the path: the arm could not even be held there.
+    a limit somewhere on a path: the arm could not even be held there.
+
+    Each segment is solved by :func:`_settle`; the solutions the segments ask to have
+    checked are checked together, in one batch of the hand path per round
+    (:meth:`PathDynamics.ratios`).
+
+    Raises:
+        ConvergenceError: see :func:`_settle`.
+    """
+    if any(not _holdable(co, dyn) for co in cos):
+        return None
+    runs = [_settle(grid, co, dyn) for grid, co in zip(grids, cos, strict=True)]
+    asked = {k: next(run) for k, run in enumerate(runs)}  # (grid, x, u) to check
+    done: dict[int, Retimed] = {}
+    while asked:
+        for k, check in zip(list(asked), dyn.ratios(list(asked.values())), strict=True):
+            try:
+                asked[k] = runs[k].send(check)
+            except StopIteration as settled:
+                done[k] = settled.value
+                del asked[k]
+    return [done[k] for k in range(len(runs))]
+
+
+def _holdable(co: Coefficients, dyn: PathDynamics) -> bool:
+    """Whether the static torques of a segment (at rest at its ends too) are within limits."""
+    static = co.c if co.rest is None else np.vstack([co.c, co.rest])
+    return not np.any(np.abs(static) >= dyn.torque * (1.0 - SOLVER_SLACK))
+
+
+def _settle(grid: PathGrid, co: Coefficients, dyn: PathDynamics
+            ) -> Generator[tuple[PathGrid, np.ndarray, np.ndarray], tuple, Retimed]:
+    """The solves of one segment, as a generator: it yields each (grid, x, u) to check.
+
+    It is sent the check's ratios (:meth:`PathDynamics.ratios`) and returns, as its value,
+    the settled :class:`Retimed`.
 
     Viscous friction v√x enters each solve linearised at the previous solution's ṙ
     (:func:`linearised`: a Newton iteration; the first solve takes it as zero), until the
@@ -287,13 +328,10 @@ def retime(grid: PathGrid, co: Coefficients, dyn: PathDynamics) -> Retimed | Non
             although the arm can be held at rest everywhere on the path.
     """
     count = len(grid.r) - 1
-    static = co.c if co.rest is None else np.vstack([co.c, co.rest])
-    if np.any(np.abs(static) >= dyn.torque * (1.0 - SOLVER_SLACK)):
-        return None
     torque = np.tile(dyn.torque * (1.0 - SOLVER_SLACK), (2 * count + 1, 1))
     speed = np.tile(dyn.speed * (1.0 - SOLVER_SLACK), (2 * count + 1, 1))
     rd = np.zeros(2 * count + 1)
-    dq = grid.points()[1]
+    dq = grid.points[1]
     solves = friction_iterations = tightenings = 0
     while solves < MAX_SOLVES:
         friction = linearised(co.v, rd)
@@ -311,7 +349,7 @@ def retime(grid: PathGrid, co: Coefficients, dyn: PathDynamics) -> Retimed | Non
         if np.max(np.abs(co.v * rd[:, None] - viscous) / dyn.torque) > FRICTION_TOL:
             continue  # the viscous torques assumed are not yet those of the solution
         friction_iterations = friction_iterations or solves
-        tau_ratio, speed_ratio = dyn.ratios(grid, x, u)
+        tau_ratio, speed_ratio = yield grid, x, u
         over = [_excess(tau_ratio), _excess(speed_ratio)]
         if over[0] is None and over[1] is None:
             return Retimed(x, u, viscous, tau_ratio, speed_ratio, np.diff(grid.r),

@@ -124,12 +124,9 @@ def time_optimal(robot: Robot, motion: Motion, motor: bool,
                              f"{what} limit for every joint; none for {', '.join(bad)}")
     dyn = PathDynamics(robot, motion, motor and robot.has_drive_model, limit_margin)
     grids = path_grids(motion)
-    solutions = []
-    for grid, co in zip(grids, dyn.coefficients(grids) if grids else [], strict=True):
-        solution = retime(grid, co, dyn)
-        if solution is None:
-            return None  # the static torque alone reaches a limit: no traversal
-        solutions.append(solution)
+    solutions = retime(grids, dyn.coefficients(grids) if grids else [], dyn)
+    if solutions is None:
+        return None  # the static torque alone reaches a limit: no traversal
     retimed, viscous = _assemble(motion, grids, solutions)
     ratios = {"hand": max((_worst(s.torque_ratio, s.speed_ratio) for s in solutions),
                           default=0.0)}
