@@ -228,5 +228,5 @@ def _replay_compiled():
     """
     from numba.extending import overload
 
-    overload(_apply, jit_options={"cache": True})(_apply_loop)
+    overload(_apply)(_apply_loop)
     return compiled(_replay)

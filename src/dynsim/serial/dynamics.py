@@ -180,14 +180,13 @@ def rnea(
 def _replayed(bodies: list[tuple], bodies_key: str, prismatic: np.ndarray, qt: np.ndarray,
               qdt: np.ndarray, qddt: np.ndarray, g: np.ndarray) -> np.ndarray:
     """τ (n, T) by the recursion recorded once (:mod:`dynsim.serial._tape`) and replayed."""
-    moving = tuple(bool(x.any()) for x in qdt)
-    accelerating = tuple(bool(x.any()) for x in qddt)
-    slides = tuple(bool(p) for p in prismatic)
-    program, present, constant = _program(bodies, bodies_key, slides, moving, accelerating,
+    moving, accelerating = qdt.any(axis=1), qddt.any(axis=1)
+    program, present, constant = _program(bodies, bodies_key, tuple(prismatic.tolist()),
+                                          tuple(moving.tolist()), tuple(accelerating.tolist()),
                                           tuple(g.tolist()))
-    turns = ~np.asarray(slides, bool)
-    inputs = np.concatenate([qt[~turns], np.cos(qt[turns]), np.sin(qt[turns]),
-                             qdt[list(moving)], qddt[list(accelerating)]])  # as recorded
+    angles = qt[~prismatic]
+    inputs = np.concatenate([qt[prismatic], np.cos(angles), np.sin(angles), qdt[moving],
+                             qddt[accelerating]])  # in the order recorded
     tau = np.zeros(qt.shape)
     for i, value in constant.items():  # a τ that no joint variable enters (a sliding joint)
         tau[i] = value
