@@ -62,3 +62,20 @@ def test_a_chain_cannot_change_in_place_and_each_payload_gets_its_own_torques(ro
     twice = replace(chain, masses=2.0 * chain.masses, coms=chain.coms, inertias=2 * chain.inertias)
     np.testing.assert_allclose(dynamics.rnea(twice, q, zero, zero), 2.0 * bare, rtol=1e-12,
                                atol=1e-12)  # a new chain, not the old one's constants
+
+
+def test_one_state_gives_one_torque_vector_and_one_mass_matrix(robot_by_name):
+    """q of shape (n,): τ of shape (n,) and M of shape (n, n), those of the batch of one and
+    Pinocchio's."""
+    robot = robot_by_name("ur5")
+    q = robot.random_configurations(1, seed=3)[0]
+    qd, qdd = np.linspace(-1.0, 1.0, 6), np.linspace(2.0, -1.0, 6)
+    tau = dynamics.rnea(robot.chain, q, qd, qdd)
+    assert tau.shape == (6,)
+    np.testing.assert_array_equal(tau, dynamics.rnea(robot.chain, q[None], qd[None], qdd[None])[0])
+    ref = robot.inverse_dynamics(q, qd, qdd, backend="pinocchio")
+    assert np.abs(tau - ref).max() < 1e-9 * np.abs(ref).max()
+    m = dynamics.mass_matrix(robot.chain, q)
+    assert m.shape == (6, 6)
+    np.testing.assert_allclose(m, robot.mass_matrix(q, backend="pinocchio"), rtol=0,
+                               atol=1e-9 * np.abs(m).max())
