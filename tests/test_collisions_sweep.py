@@ -51,6 +51,12 @@ def test_only_samples_the_bound_allows_below_the_least_known_are_computed():
     asked, known = exact_minimum(table, [{0: 1.0, 10: 1.0}, {0: 0.55, 1: 0.55}], [0.1, 0.1])
     assert asked == [(0, 5)]
     assert known[0] == {0: 1.0, 10: 1.0, 5: 0.7}
+    # the same gap further along the path (the bound is measured from its start)
+    table = np.full((2, 21), 0.7)
+    table[1, :2] = 0.55
+    asked, _ = exact_minimum(table, [{0: 1.0, 10: 1.0, 20: 1.0}, {0: 0.55, 1: 0.55}],
+                             [0.1, 0.1])
+    assert asked == [(0, 5), (0, 15)]
 
 
 def test_a_single_sample_between_two_known_ones_is_computed_when_it_could_be_closer():
@@ -113,8 +119,10 @@ def test_a_payload_contact_names_the_link(kind):
 
 
 class BumpScene:
-    """One pair whose distance at joint position q is 0.05 m less a dip to 0 at q = 0.5
+    """One pair whose distance at joint position q is 0.05 m less a dip to 0 at q = ``dip``
     (slope 0.2 m per unit of q: the speed coefficient 0.2 bounds it)."""
+
+    dip = 0.5
 
     pairs = [SimpleNamespace(names=("link_a", "link_b"), kind="self")]
     description = "a made-up pair"
@@ -124,18 +132,20 @@ class BumpScene:
         self.q = float(q[0])
 
     def distance(self, p: int) -> float:
-        return 0.05 - 0.2 * max(0.0, 0.25 - abs(self.q - 0.5))
+        return 0.05 - 0.2 * max(0.0, 0.25 - abs(self.q - self.dip))
 
     def witness(self, p: int) -> np.ndarray:
         return np.zeros((2, 3))
 
 
-def bump_sweep(q):
+def bump_sweep(q, dip=0.5, coefficient=0.2):
     robot = SimpleNamespace(name="arm", pinocchio=SimpleNamespace(to_pin_q=lambda x: x))
     q = np.asarray(q, float)[:, None]
     motion = SimpleNamespace(t=np.arange(len(q), dtype=float), q=q, qd=np.zeros_like(q),
                              task="made-up")
-    return collisions._sweep(robot, motion, BumpScene())
+    scene = BumpScene()
+    scene.dip, scene.speed_coefficients = dip, np.array([[coefficient]])
+    return collisions._sweep(robot, motion, scene)
 
 
 def test_a_contact_between_two_clear_samples_is_found_by_bisection():
@@ -149,6 +159,33 @@ def test_a_contact_between_two_clear_samples_is_found_by_bisection():
     assert result.min_clearance_m == 0.0 and result.geometry == "a made-up pair"
     clear = bump_sweep([1.0, 1.05, 1.1, 1.15])  # far from the dip: certified, no contact
     assert clear.collision_free and clear.min_clearance_m == pytest.approx(0.05)
+
+
+def test_a_touch_the_bisection_cannot_resolve_counts_as_a_contact():
+    """A dip to exactly 0 at q = 1/3, which no bisection point hits, under a bound a little
+    above its slope (0.25 for 0.2): no interval around it is ever certified; at the deepest
+    level the midpoint is reported as touching (0 m)."""
+    result = bump_sweep([0.0, 1.0, 1.05, 1.1], dip=1 / 3, coefficient=0.25)
+    (contact,) = result.contacts
+    assert result.min_clearance_m == 0.0 and contact.penetration_m == 0.0
+    assert abs(contact.time_s - 1 / 3) < 2.0 ** -collisions.MAX_REFINEMENT
+
+
+def test_a_contact_is_its_deepest_stretch_and_counts_the_others():
+    """In contact at samples 1–2 and again at 5: two stretches; the deeper one (5) is the
+    contact, at one instant."""
+    known = [{0: 0.1, 1: -0.01, 2: -0.02, 3: 0.1, 5: -0.03, 6: 0.1}]
+    robot = SimpleNamespace(name="arm", pinocchio=SimpleNamespace(to_pin_q=lambda x: x))
+    motion = SimpleNamespace(t=0.5 * np.arange(7), q=np.arange(7.0)[:, None], task="made-up")
+    result = collisions._result(robot, motion, BumpScene(), known, [])
+    (contact,) = result.contacts
+    assert (contact.start_s, contact.end_s, contact.time_s) == (2.5, 2.5, 2.5)
+    assert contact.stretches == 2 and contact.penetration_m == 0.03
+    assert result.min_clearance_m == -0.03 and result.closest == (("link_a", "link_b"), 2.5)
+    known[0][5] = 0.1  # the first stretch alone: from 0.5 to 1.0 s, deepest at 1.0
+    (contact,) = collisions._result(robot, motion, BumpScene(), known, []).contacts
+    assert (contact.start_s, contact.end_s, contact.time_s, contact.stretches) == \
+        (0.5, 1.0, 1.0, 1)
 
 
 def test_a_scene_without_pairs_checks_nothing():
