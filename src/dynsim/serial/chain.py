@@ -165,11 +165,3 @@ def z_aligned(chain: Chain) -> ZAlignedChain:
     return ZAlignedChain(rotations, positions, chain.masses, (at @ chain.coms[..., None])[..., 0],
                          at @ chain.inertias @ align)
 
-
-def joint_motion(chain: Chain, q: np.ndarray) -> np.ndarray:
-    """Motion transforms Motion(axis_i, q_i) of every joint, (..., n, 4, 4) for q (..., n)."""
-    q = np.asarray(q, dtype=float)
-    rot = rot_axis(chain.axes, np.where(chain.prismatic, 0.0, q))
-    pos = np.where(chain.prismatic[:, None], chain.axes * q[..., None], 0.0)
-    return transform(rot, pos)
-

@@ -1,21 +1,48 @@
-"""Forward kinematics and the geometric Jacobian of a chain (hand path, numpy only).
+"""Forward kinematics and the geometric Jacobian of a chain (hand path: numpy and numba).
 
 All functions take q of shape (n,) or (T, n) and return matching leading shapes.
 Forward kinematics is computed here once; the Jacobian and Newton–Euler read from it.
+
+The joint frames, the Jacobian and J̇ are loops over samples and joints compiled with
+numba (:func:`_compiled`: on the first call, cached on disk), so a single joint vector
+costs microseconds and a path of a thousand samples a fraction of a millisecond.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, wraps
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dynsim.errors import ShapeError
-from dynsim.serial.chain import Chain, joint_motion
-from dynsim.spatial import cross
+from dynsim.serial.chain import Chain
 from dynsim.specs.arm import ArmSpec
+
+
+def _compiled(function):
+    """``function`` compiled by numba on its first call, cached on disk where it can be.
+
+    numba is imported then, not with this module (it takes 0.3 s, which a command that
+    never computes kinematics should not pay); the compiled code is kept in numba's cache
+    beside the source, so a new process loads it instead of compiling again.
+    """
+    kernel = None
+
+    @wraps(function)
+    def call(*args):
+        nonlocal kernel
+        if kernel is None:
+            import numba
+
+            try:
+                kernel = numba.njit(cache=True)(function)
+            except RuntimeError:  # no writable place for numba's cache: compile in each process
+                kernel = numba.njit(function)
+        return kernel(*args)
+
+    return call
 
 
 def as_joint_array(chain: Chain, q: ArrayLike, name: str = "q") -> np.ndarray:
@@ -30,14 +57,61 @@ def as_joint_array(chain: Chain, q: ArrayLike, name: str = "q") -> np.ndarray:
 
 
 def joint_frames(chain: Chain, q: ArrayLike) -> np.ndarray:
-    """Pose of every joint frame in the robot base frame, (..., n, 4, 4)."""
+    """Pose of every joint frame in the robot base frame, (..., n, 4, 4).
+
+    Frame i is frame i−1 (the base for the first) · origin_i · Motion(axis_i, q_i), the
+    motion a rotation ``Rot(k, q) = cos q I + sin q [k]x + (1 − cos q) k kᵀ`` (revolute) or
+    the translation ``k q`` (prismatic).
+    """
     q = as_joint_array(chain, q)
-    local = chain.origins @ joint_motion(chain, q)  # (..., n, 4, 4)
-    frames = np.empty_like(local)
-    frames[..., 0, :, :] = local[..., 0, :, :]
-    for i in range(1, chain.dof):
-        frames[..., i, :, :] = frames[..., i - 1, :, :] @ local[..., i, :, :]
-    return frames
+    flat = np.ascontiguousarray(q.reshape(-1, chain.dof))
+    frames = np.empty(flat.shape + (4, 4))
+    _frames_kernel(chain.origins, chain.axes, chain.prismatic, flat, frames)
+    return frames.reshape(q.shape + (4, 4))
+
+
+@_compiled
+def _frames_kernel(origins, axes, prismatic, q, frames):
+    """Joint frames (T, n, 4, 4) of q (T, n), written into ``frames`` (see joint_frames)."""
+    local = np.empty((3, 4))  # origin_i · Motion_i, its last row [0, 0, 0, 1] left out
+    rot = np.empty((3, 3))
+    for t in range(q.shape[0]):
+        for i in range(q.shape[1]):
+            o = origins[i]
+            x, y, z = axes[i, 0], axes[i, 1], axes[i, 2]
+            if prismatic[i]:
+                for r in range(3):
+                    for c in range(3):
+                        local[r, c] = o[r, c]
+                    local[r, 3] = o[r, 3] + q[t, i] * (o[r, 0] * x + o[r, 1] * y + o[r, 2] * z)
+            else:
+                cos, sin = np.cos(q[t, i]), np.sin(q[t, i])
+                vers = 1.0 - cos
+                rot[0, 0] = cos + vers * x * x  # Rot(k, q), k = (x, y, z)
+                rot[0, 1] = vers * x * y - sin * z
+                rot[0, 2] = vers * x * z + sin * y
+                rot[1, 0] = vers * y * x + sin * z
+                rot[1, 1] = cos + vers * y * y
+                rot[1, 2] = vers * y * z - sin * x
+                rot[2, 0] = vers * z * x - sin * y
+                rot[2, 1] = vers * z * y + sin * x
+                rot[2, 2] = cos + vers * z * z
+                for r in range(3):
+                    for c in range(3):
+                        local[r, c] = (o[r, 0] * rot[0, c] + o[r, 1] * rot[1, c]
+                                       + o[r, 2] * rot[2, c])
+                    local[r, 3] = o[r, 3]
+            out = frames[t, i]
+            if i == 0:
+                out[:3, :] = local
+            else:
+                before = frames[t, i - 1]
+                for r in range(3):
+                    for c in range(4):
+                        out[r, c] = (before[r, 0] * local[0, c] + before[r, 1] * local[1, c]
+                                     + before[r, 2] * local[2, c])
+                    out[r, 3] += before[r, 3]
+            out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
 
 
 def flange_pose(chain: Chain, frames: np.ndarray) -> np.ndarray:
@@ -84,12 +158,7 @@ def jacobian_from_frames(chain: Chain, frames: np.ndarray) -> np.ndarray:
     Column i is ``[z_i × (p_e − p_i); z_i]`` for a revolute joint and ``[z_i; 0]`` for a
     prismatic one, with z_i the joint axis and p_i the joint-frame origin in the base frame.
     """
-    z = (frames[..., :3, :3] @ chain.axes[:, :, None])[..., 0]  # (..., n, 3)
-    p = frames[..., :3, 3]
-    p_end = flange_pose(chain, frames)[..., None, :3, 3]
-    linear = np.where(chain.prismatic[:, None], z, cross(z, p_end - p))
-    angular = np.where(chain.prismatic[:, None], 0.0, z)
-    return np.swapaxes(np.concatenate([linear, angular], axis=-1), -1, -2)
+    return _jacobians(chain, frames, None)[0]
 
 
 def jacobian(chain: Chain, q: ArrayLike) -> np.ndarray:
@@ -105,28 +174,87 @@ def jacobian_derivative(chain: Chain, frames: np.ndarray, qd: ArrayLike) -> np.n
     ``[ż_i × (p_e − p_i) + z_i × (ṗ_e − ṗ_i); ż_i]``, a prismatic one's ``[ż_i; 0]``.
     The flange's classical acceleration is ``a = J q̈ + J̇ q̇``.
     """
-    qd = np.asarray(qd, dtype=float)
-    jac = jacobian_from_frames(chain, frames)
-    z = (frames[..., :3, :3] @ chain.axes[:, :, None])[..., 0]  # (..., n, 3)
-    p = frames[..., :3, 3]
-    p_end = flange_pose(chain, frames)[..., :3, 3]
-    omega = np.zeros(qd.shape[:-1] + (3,))  # angular velocity of the link before joint i
-    vel = np.zeros(qd.shape[:-1] + (3,))  # velocity of joint i's origin
-    vel_end = (jac[..., :3, :] @ qd[..., None])[..., 0]
-    out = np.zeros_like(jac)
-    for i in range(chain.dof):
-        if i > 0:  # omega, vel: link i-1's angular velocity and joint i-1's origin velocity
-            vel = vel + cross(omega, p[..., i, :] - p[..., i - 1, :])
-        z_dot = cross(omega, z[..., i, :])
-        if chain.prismatic[i]:
-            out[..., :3, i] = z_dot
-            vel = vel + z[..., i, :] * qd[..., i, None]
-        else:
-            out[..., :3, i] = (cross(z_dot, p_end - p[..., i, :])
-                               + cross(z[..., i, :], vel_end - vel))
-            out[..., 3:, i] = z_dot
-            omega = omega + z[..., i, :] * qd[..., i, None]
-    return out
+    return _jacobians(chain, frames, qd)[1]
+
+
+def _jacobians(chain: Chain, frames: np.ndarray, qd: ArrayLike | None
+               ) -> tuple[np.ndarray, np.ndarray | None]:
+    """J (..., 6, n) from joint frames (..., n, 4, 4), and J̇ along q̇ (..., n) (None: None)."""
+    frames = np.asarray(frames, dtype=float)
+    batch, n = frames.shape[:-3], chain.dof
+    flat = np.ascontiguousarray(frames.reshape((-1, n, 4, 4)))
+    jac = np.empty((len(flat), 6, n))
+    if qd is None:
+        rates, jac_dot = np.empty((0, n)), np.empty((0, 6, n))
+    else:
+        rates = np.ascontiguousarray(np.broadcast_to(np.asarray(qd, dtype=float),
+                                                     batch + (n,)).reshape(-1, n))
+        jac_dot = np.empty_like(jac)
+    _jacobian_kernel(flat, chain.flange, chain.axes, chain.prismatic, rates, jac, jac_dot)
+    return jac.reshape(batch + (6, n)), None if qd is None else jac_dot.reshape(batch + (6, n))
+
+
+@_compiled
+def _jacobian_kernel(frames, flange, axes, prismatic, qd, jac, jac_dot):
+    """J (T, 6, n) of joint frames (T, n, 4, 4) into ``jac``; J̇ along q̇ into ``jac_dot``.
+
+    J̇ only if ``qd`` has a row per sample (none: J alone). See jacobian_derivative.
+    """
+    n = frames.shape[1]
+    z, p = np.empty((n, 3)), np.empty((n, 3))  # axis and origin of each joint
+    end, vel_end = np.empty(3), np.empty(3)  # flange origin and its velocity
+    omega, vel = np.empty(3), np.empty(3)  # link i−1's angular velocity, joint i's origin's
+    for t in range(frames.shape[0]):
+        last = frames[t, n - 1]
+        for r in range(3):
+            end[r] = (last[r, 0] * flange[0, 3] + last[r, 1] * flange[1, 3]
+                      + last[r, 2] * flange[2, 3] + last[r, 3])
+        for i in range(n):
+            f = frames[t, i]
+            for r in range(3):
+                z[i, r] = f[r, 0] * axes[i, 0] + f[r, 1] * axes[i, 1] + f[r, 2] * axes[i, 2]
+                p[i, r] = f[r, 3]
+            if prismatic[i]:
+                for r in range(3):
+                    jac[t, r, i], jac[t, 3 + r, i] = z[i, r], 0.0
+            else:
+                dx, dy, dz = end[0] - p[i, 0], end[1] - p[i, 1], end[2] - p[i, 2]
+                jac[t, 0, i] = z[i, 1] * dz - z[i, 2] * dy
+                jac[t, 1, i] = z[i, 2] * dx - z[i, 0] * dz
+                jac[t, 2, i] = z[i, 0] * dy - z[i, 1] * dx
+                for r in range(3):
+                    jac[t, 3 + r, i] = z[i, r]
+        if qd.shape[0] == 0:
+            continue
+        for r in range(3):
+            vel_end[r] = 0.0
+            for i in range(n):
+                vel_end[r] += jac[t, r, i] * qd[t, i]
+            omega[r], vel[r] = 0.0, 0.0
+        for i in range(n):
+            if i > 0:  # vel: from joint i−1's origin to joint i's, on link i−1
+                dx, dy, dz = p[i, 0] - p[i - 1, 0], p[i, 1] - p[i - 1, 1], p[i, 2] - p[i - 1, 2]
+                vel[0] += omega[1] * dz - omega[2] * dy
+                vel[1] += omega[2] * dx - omega[0] * dz
+                vel[2] += omega[0] * dy - omega[1] * dx
+            zx, zy, zz = z[i, 0], z[i, 1], z[i, 2]
+            wx = omega[1] * zz - omega[2] * zy  # ż_i = ω × z_i
+            wy = omega[2] * zx - omega[0] * zz
+            wz = omega[0] * zy - omega[1] * zx
+            if prismatic[i]:
+                jac_dot[t, 0, i], jac_dot[t, 1, i], jac_dot[t, 2, i] = wx, wy, wz
+                for r in range(3):
+                    jac_dot[t, 3 + r, i] = 0.0
+                    vel[r] += z[i, r] * qd[t, i]
+            else:
+                dx, dy, dz = end[0] - p[i, 0], end[1] - p[i, 1], end[2] - p[i, 2]
+                ux, uy, uz = vel_end[0] - vel[0], vel_end[1] - vel[1], vel_end[2] - vel[2]
+                jac_dot[t, 0, i] = wy * dz - wz * dy + zy * uz - zz * uy
+                jac_dot[t, 1, i] = wz * dx - wx * dz + zz * ux - zx * uz
+                jac_dot[t, 2, i] = wx * dy - wy * dx + zx * uy - zy * ux
+                jac_dot[t, 3, i], jac_dot[t, 4, i], jac_dot[t, 5, i] = wx, wy, wz
+                for r in range(3):
+                    omega[r] += z[i, r] * qd[t, i]
 
 
 def manipulability(jac: np.ndarray, length: float = 1.0) -> np.ndarray:
