@@ -13,6 +13,16 @@ def test_rot_axis_matches_elementary_rotations():
     assert np.allclose(spatial.roty(th)[:, 0, 2], s)
 
 
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3)])
+def test_the_elementary_rotations_are_rot_axis_about_the_base_axes(shape):
+    # rotx/roty/rotz write their entries directly: Rodrigues' formula is their oracle
+    th = np.random.default_rng(4).uniform(-4, 4, size=shape)
+    for axis, rot in zip(np.eye(3), (spatial.rotx, spatial.roty, spatial.rotz), strict=True):
+        got = rot(th)
+        assert got.shape == shape + (3, 3)
+        np.testing.assert_allclose(got, spatial.rot_axis(axis, th), rtol=0, atol=1e-15)
+
+
 def test_rot_axis_is_a_rotation_about_its_axis():
     rng = np.random.default_rng(0)
     k = rng.normal(size=(20, 3))

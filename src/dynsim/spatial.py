@@ -71,17 +71,32 @@ TWO_PI = 2.0 * np.pi
 
 def rotx(angle: ArrayLike) -> Array:
     """Rotation about x by ``angle`` [rad]; shape (..., 3, 3)."""
-    return rot_axis([1.0, 0.0, 0.0], angle)
+    return _about_base_axis(angle, 0)
 
 
 def roty(angle: ArrayLike) -> Array:
     """Rotation about y by ``angle`` [rad]; shape (..., 3, 3)."""
-    return rot_axis([0.0, 1.0, 0.0], angle)
+    return _about_base_axis(angle, 1)
 
 
 def rotz(angle: ArrayLike) -> Array:
     """Rotation about z by ``angle`` [rad]; shape (..., 3, 3)."""
-    return rot_axis([0.0, 0.0, 1.0], angle)
+    return _about_base_axis(angle, 2)
+
+
+def _about_base_axis(angle: ArrayLike, i: int) -> Array:
+    """:func:`rot_axis` about base axis i (0, 1, 2: x, y, z), its four non-trivial entries only.
+
+    With (i, j, k) cyclic: ``R_ii = 1``, ``R_jj = R_kk = cos θ``, ``R_kj = −R_jk = sin θ``.
+    """
+    th = np.asarray(angle, dtype=float)
+    cos, sin = np.cos(th), np.sin(th)
+    j, k = (i + 1) % 3, (i + 2) % 3
+    out = np.zeros(th.shape + (3, 3))
+    out[..., i, i] = 1.0
+    out[..., j, j] = out[..., k, k] = cos
+    out[..., k, j], out[..., j, k] = sin, -sin
+    return out
 
 
 def rpy_to_matrix(rpy: ArrayLike) -> Array:

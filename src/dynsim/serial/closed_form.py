@@ -29,7 +29,7 @@ import numpy as np
 
 from dynsim.serial.chain import Chain
 from dynsim.serial.dh import DHTable, dh_table
-from dynsim.spatial import inverse, rotx, rotz, transform, wrap_angle
+from dynsim.spatial import inverse, wrap_angle
 
 #: Tolerance [rad, m] of the structural conditions (zero lengths, right or zero twists).
 STRUCTURE = 1e-10
@@ -68,7 +68,7 @@ class ClosedForm:
         not applied.
         """
         t = self.table
-        last = transform(rotx(t.alpha[5]), [t.a[5], 0.0, 0.0])  # A6 = Rz θ6 · Tz d6 · last
+        last = _link(0.0, 0.0, t.a[5], t.alpha[5])  # A6 = Rz θ6 · Tz d6 · last
         m = inverse(t.base) @ np.asarray(targets, float) @ inverse(last @ t.tool)
         with np.errstate(invalid="ignore"):
             theta = _puma(t, m) if self.family == "puma" else _ur(t, m)
@@ -111,9 +111,22 @@ def arm_family(table: DHTable) -> str | None:
 
 
 def _link(theta: np.ndarray, d: float, a: float, alpha: float) -> np.ndarray:
-    """A = Rz θ · Tz d · Tx a · Rx α for angles θ (...): (..., 4, 4)."""
-    pos = np.stack([a * np.cos(theta), a * np.sin(theta), np.full(np.shape(theta), d)], -1)
-    return transform(rotz(theta) @ rotx(alpha), pos)
+    """A = Rz θ · Tz d · Tx a · Rx α for angles θ (...): (..., 4, 4), entry by entry.
+
+    ``[[cθ, −sθ cα, sθ sα, a cθ], [sθ, cθ cα, −cθ sα, a sθ], [0, sα, cα, d], [0, 0, 0, 1]]``.
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    out = np.zeros(np.shape(theta) + (4, 4))
+    out[..., 0, 0], out[..., 0, 1], out[..., 0, 2], out[..., 0, 3] = c, -s * ca, s * sa, a * c
+    out[..., 1, 0], out[..., 1, 1], out[..., 1, 2], out[..., 1, 3] = s, c * ca, -c * sa, a * s
+    out[..., 2, 1], out[..., 2, 2], out[..., 2, 3], out[..., 3, 3] = sa, ca, d, 1.0
+    return out
+
+
+def _turn(theta: np.ndarray, alpha: float) -> np.ndarray:
+    """The rotation Rz θ · Rx α of :func:`_link`, (..., 3, 3)."""
+    return _link(theta, 0.0, 0.0, alpha)[..., :3, :3]
 
 
 def _boundary(x: np.ndarray) -> np.ndarray:
@@ -139,15 +152,13 @@ def _puma(t: DHTable, m: np.ndarray) -> np.ndarray:
     th2 = np.arctan2(y, x)[..., None] - np.arctan2(l3 * np.sin(beta), a2 + l3 * np.cos(beta))
     th3 = beta - phi3
     th1 = np.broadcast_to(th1[..., None], th2.shape)
-    r03 = (rotz(th1) @ rotx(alpha[0]) @ rotz(th2) @ rotx(alpha[1]) @ rotz(th3)
-           @ rotx(alpha[2]))
+    r03 = _turn(th1, alpha[0]) @ _turn(th2, alpha[1]) @ _turn(th3, alpha[2])
     w = np.swapaxes(r03, -1, -2) @ rot6[:, None, None]  # = Rz θ4 Rx α4 Rz θ5 Rx α5 Rz θ6
     ax, ay, az = (w[..., k, 2, None] for k in range(3))
     sin5 = _SIGNS * np.hypot(ax, ay)  # (T, shoulder, elbow, flip)
     th5 = np.arctan2(sin5, -s4 * s5 * az)
     th4 = np.where(np.abs(sin5) > SINGULAR, np.arctan2(s5 * sin5 * ay, s5 * sin5 * ax), 0.0)
-    rest = np.swapaxes(rotz(th4) @ rotx(alpha[3]) @ rotz(th5) @ rotx(alpha[4]), -1, -2) \
-        @ w[..., None, :, :]
+    rest = np.swapaxes(_turn(th4, alpha[3]) @ _turn(th5, alpha[4]), -1, -2) @ w[..., None, :, :]
     th6 = np.arctan2(rest[..., 1, 0], rest[..., 0, 0])
     shape = th4.shape
     return np.stack([np.broadcast_to(x_[..., None], shape) for x_ in (th1, th2, th3)]
@@ -183,10 +194,12 @@ def _ur(t: DHTable, m: np.ndarray) -> np.ndarray:
     a2, a3 = a[1], a[2]
 
     def planar(at, th5_, th6_):  # A2 A3 A4 = A1⁻¹ m (A5 A6)⁻¹, and cos θ3 of the 3-link part
-        m14_ = at @ inverse(_link(th5_, d[4], a[4], alpha[4]) @ _link(th6_, d[5], 0.0, 0.0))
+        # the part of A2 A3 A4 the planar problem reads: rows x, y of its x axis and origin
+        m14_ = at[..., :2, :] @ inverse(_link(th5_, d[4], a[4], alpha[4])
+                                        @ _link(th6_, d[5], 0.0, 0.0))[..., [0, 3]]
         # the origin of DH frame 3 in frame 1: A4's offset d4 runs along the parallel axes,
         # out of the plane of the three-link problem, so only a4 enters it
-        p3_ = m14_[..., :2, 3] - a[3] * m14_[..., :2, 0]
+        p3_ = m14_[..., 1] - a[3] * m14_[..., 0]
         return m14_, p3_, ((p3_ ** 2).sum(-1) - a2 * a2 - a3 * a3) / (2 * a2 * a3)
 
     m14, p3, cos3 = planar(shoulder[:, :, None], th5, th6)
@@ -200,11 +213,10 @@ def _ur(t: DHTable, m: np.ndarray) -> np.ndarray:
         th6 = th6.copy()
         th6[stuck] = np.where(fits.any(axis=1), turns[best], 0.0)
         m14, p3, cos3 = planar(shoulder[:, :, None], th5, th6)
-    rot14 = m14[..., :3, :3]
     x, y = p3[..., 0, None], p3[..., 1, None]
     th3 = _SIGNS * np.arccos(_boundary(cos3[..., None]))
     th2 = np.arctan2(y, x) - np.arctan2(a3 * np.sin(th3), a2 + a3 * np.cos(th3))
-    th4 = np.arctan2(rot14[..., 1, 0], rot14[..., 0, 0])[..., None] - th2 - th3
+    th4 = np.arctan2(m14[..., 1, 0], m14[..., 0, 0])[..., None] - th2 - th3
     shape = th3.shape
     return np.stack([np.broadcast_to(x_[..., None], shape) for x_ in (th1w, th5, th6)]
                     + [th2, th3, th4], axis=-1)[..., [0, 3, 4, 5, 1, 2]]
