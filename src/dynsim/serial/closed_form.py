@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dynsim.serial._jit import compiled
 from dynsim.serial.chain import Chain
 from dynsim.serial.dh import DHTable, dh_table
 from dynsim.spatial import inverse, wrap_angle
@@ -167,56 +168,102 @@ def _puma(t: DHTable, m: np.ndarray) -> np.ndarray:
 
 def _ur(t: DHTable, m: np.ndarray) -> np.ndarray:
     """DH angles (T, 2, 2, 2, 6) of the UR family for m = A1 ⋯ A5 · Rz θ6 · Tz d6 (T, 4, 4)."""
-    a, d, alpha = t.a, t.d, t.alpha
-    s1, s4, s5 = np.sign(alpha[[0, 3, 4]])
-    rot = m[:, :3, :3]
-    z6 = rot[:, :, 2]
-    p5 = m[:, :3, 3] - d[5] * z6  # origin of DH frame 5, on axis 6
-    # axis 6's origin lies at a fixed distance along the parallel axes: p5 · z1 = d2 + d3 + d4
-    offset = d[1] + d[2] + d[3]
-    reach = np.hypot(p5[:, 0], p5[:, 1])
-    swing = np.arcsin(_boundary(s1 * offset / np.maximum(reach, 1e-300)))
-    th1 = np.arctan2(p5[:, 1], p5[:, 0])[:, None] + np.stack([swing, np.pi - swing], -1)
-    z1 = s1 * np.stack([np.sin(th1), -np.cos(th1), np.zeros_like(th1)], -1)  # (T, shoulder, 3)
-    # the flange axis against the parallel direction: z6 · z1 = −s4 s5 cos θ5 and
-    # |z6 × z1| = |sin θ5| (both, so that θ5 keeps every digit near 0 and π)
-    cos5 = -s4 * s5 * np.einsum("ti,tsi->ts", z6, z1)
-    th5 = _SIGNS * np.arctan2(np.linalg.norm(np.cross(z6[:, None], z1), axis=-1),
-                              cos5)[..., None]  # (T, shoulder, wrist)
-    # the parallel direction in the flange frame: s4 (sin θ5 cos θ6, −sin θ5 sin θ6, ·)
-    u = np.einsum("tij,tsi->tsj", rot, z1)[:, :, None, :]
-    sin5 = np.sin(th5)
-    turn = s4 * np.sign(sin5)
-    th6 = np.where(np.abs(sin5) > SINGULAR,
-                   np.arctan2(-u[..., 1] * turn, u[..., 0] * turn), 0.0)
-    th1w = np.broadcast_to(th1[..., None], th5.shape)
-    shoulder = inverse(_link(th1, d[0], a[0], alpha[0])) @ m[:, None]  # A1⁻¹ m, (T, 2, 4, 4)
-    a2, a3 = a[1], a[2]
+    out = np.empty((len(m), 2, 2, 2, 6))
+    turns = wrap_angle(np.linspace(0.0, 2 * np.pi, WRIST_TURNS, endpoint=False))
+    _ur_kernel(t.a, t.d, t.alpha, np.ascontiguousarray(m, dtype=float), turns, out)
+    return out
 
-    def planar(at, th5_, th6_):  # A2 A3 A4 = A1⁻¹ m (A5 A6)⁻¹, and cos θ3 of the 3-link part
-        # the part of A2 A3 A4 the planar problem reads: rows x, y of its x axis and origin
-        m14_ = at[..., :2, :] @ inverse(_link(th5_, d[4], a[4], alpha[4])
-                                        @ _link(th6_, d[5], 0.0, 0.0))[..., [0, 3]]
+
+@compiled
+def _ur_kernel(a, d, alpha, m, turns, out):
+    """The UR family's branches of every pose m (T, 4, 4) into ``out`` (T, 2, 2, 2, 6).
+
+    Pose by pose: shoulder (θ1), wrist (θ5, then θ6), elbow (θ3, then θ2, θ4), each + before
+    −; ``turns`` are the θ6 values tried at an exact wrist singularity (see the module).
+    """
+    s1, s4, s5 = np.sign(alpha[0]), np.sign(alpha[3]), np.sign(alpha[4])
+    offset, a2, a3 = d[1] + d[2] + d[3], a[1], a[2]
+    ca1, sa1, ca5, sa5 = np.cos(alpha[0]), np.sin(alpha[0]), np.cos(alpha[4]), np.sin(alpha[4])
+    a1, a5, a6, b = np.empty((3, 4)), np.empty((3, 4)), np.empty((3, 4)), np.empty((3, 4))
+    shoulder = np.empty((2, 4))  # rows x, y of A1⁻¹ m
+    part = np.empty((2, 2))  # rows x, y of the x axis and the origin of A2 A3 A4
+
+    def boundary(x):  # x clipped to [−1, 1], NaN where beyond by more than SLACK
+        if abs(x) > 1.0 + SLACK:
+            return np.nan
+        return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
+
+    def link(c, s, ca, sa, d_, a_, res):  # rows 0–2 of A = Rz θ · Tz d · Tx a · Rx α
+        res[0, 0], res[0, 1], res[0, 2], res[0, 3] = c, -s * ca, s * sa, a_ * c
+        res[1, 0], res[1, 1], res[1, 2], res[1, 3] = s, c * ca, -c * sa, a_ * s
+        res[2, 0], res[2, 1], res[2, 2], res[2, 3] = 0.0, sa, ca, d_
+
+    def planar(c6, s6):  # A2 A3 A4 = A1⁻¹ m (A5 A6)⁻¹ into part; DH frame 3's origin, cos θ3
+        link(c6, s6, 1.0, 0.0, d[5], 0.0, a6)  # at θ6 of cos c6, sin s6
+        for r in range(3):  # b = A5 A6
+            for c in range(4):
+                b[r, c] = a5[r, 0] * a6[0, c] + a5[r, 1] * a6[1, c] + a5[r, 2] * a6[2, c]
+            b[r, 3] += a5[r, 3]
+        for r in range(2):  # (A5 A6)⁻¹ has the x axis b[0, :3] and the origin −bᵀ b[:, 3]
+            part[r, 0], part[r, 1] = 0.0, shoulder[r, 3]
+            for k in range(3):
+                part[r, 0] += shoulder[r, k] * b[0, k]
+                part[r, 1] -= shoulder[r, k] * (b[0, k] * b[0, 3] + b[1, k] * b[1, 3]
+                                                + b[2, k] * b[2, 3])
         # the origin of DH frame 3 in frame 1: A4's offset d4 runs along the parallel axes,
         # out of the plane of the three-link problem, so only a4 enters it
-        p3_ = m14_[..., 1] - a[3] * m14_[..., 0]
-        return m14_, p3_, ((p3_ ** 2).sum(-1) - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+        x, y = part[0, 1] - a[3] * part[0, 0], part[1, 1] - a[3] * part[1, 0]
+        return x, y, (x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3)
 
-    m14, p3, cos3 = planar(shoulder[:, :, None], th5, th6)
-    stuck = (np.abs(sin5) <= SINGULAR) & (np.abs(cos3) > 1.0 + SLACK)
-    if stuck.any():  # at the wrist singularity θ6 is free: the one nearest 0 that reaches
-        t_, s_, _ = np.nonzero(stuck)
-        turns = wrap_angle(np.linspace(0.0, 2 * np.pi, WRIST_TURNS, endpoint=False))
-        _, _, c3 = planar(shoulder[t_, s_][:, None], th5[stuck][:, None], turns)
-        fits = np.abs(c3) <= 1.0
-        best = np.argmin(np.where(fits, np.abs(turns), np.inf), axis=1)
-        th6 = th6.copy()
-        th6[stuck] = np.where(fits.any(axis=1), turns[best], 0.0)
-        m14, p3, cos3 = planar(shoulder[:, :, None], th5, th6)
-    x, y = p3[..., 0, None], p3[..., 1, None]
-    th3 = _SIGNS * np.arccos(_boundary(cos3[..., None]))
-    th2 = np.arctan2(y, x) - np.arctan2(a3 * np.sin(th3), a2 + a3 * np.cos(th3))
-    th4 = np.arctan2(m14[..., 1, 0], m14[..., 0, 0])[..., None] - th2 - th3
-    shape = th3.shape
-    return np.stack([np.broadcast_to(x_[..., None], shape) for x_ in (th1w, th5, th6)]
-                    + [th2, th3, th4], axis=-1)[..., [0, 3, 4, 5, 1, 2]]
+    for t in range(m.shape[0]):
+        zx, zy, zz = m[t, 0, 2], m[t, 1, 2], m[t, 2, 2]  # the flange axis z6
+        px, py = m[t, 0, 3] - d[5] * zx, m[t, 1, 3] - d[5] * zy  # DH frame 5's origin, on z6
+        # axis 6's origin lies at a fixed distance along the parallel axes: p5 · z1 = d2 + d3 + d4
+        swing = np.arcsin(boundary(s1 * offset / max(np.hypot(px, py), 1e-300)))
+        heading = np.arctan2(py, px)
+        for shoulder_side in range(2):
+            th1 = heading + (swing if shoulder_side == 0 else np.pi - swing)
+            c1, s1_ = np.cos(th1), np.sin(th1)
+            ux, uy = s1 * s1_, -s1 * c1  # the parallel direction z1 (its z is 0)
+            # the flange axis against it: z6 · z1 = −s4 s5 cos θ5 and |z6 × z1| = |sin θ5|
+            # (both, so that θ5 keeps every digit near 0 and π)
+            cos5 = -s4 * s5 * (zx * ux + zy * uy)
+            sin5 = np.sqrt((zz * uy) ** 2 + (zz * ux) ** 2 + (zx * uy - zy * ux) ** 2)
+            th5_up, norm5 = np.arctan2(sin5, cos5), np.hypot(sin5, cos5)
+            # z1 in the flange frame: s4 (sin θ5 cos θ6, −sin θ5 sin θ6, ·)
+            fx = m[t, 0, 0] * ux + m[t, 1, 0] * uy
+            fy = m[t, 0, 1] * ux + m[t, 1, 1] * uy
+            link(c1, s1_, ca1, sa1, d[0], a[0], a1)
+            for r in range(2):  # A1⁻¹ = [R1ᵀ, −R1ᵀ p1]: its rows x, y times m
+                back = -(a1[0, r] * a1[0, 3] + a1[1, r] * a1[1, 3] + a1[2, r] * a1[2, 3])
+                for c in range(4):
+                    shoulder[r, c] = (a1[0, r] * m[t, 0, c] + a1[1, r] * m[t, 1, c]
+                                      + a1[2, r] * m[t, 2, c] + back * m[t, 3, c])
+            for wrist in range(2):
+                th5 = th5_up if wrist == 0 else -th5_up
+                sin_th5 = sin5 / norm5 if wrist == 0 else -sin5 / norm5
+                link(cos5 / norm5, sin_th5, ca5, sa5, d[4], a[4], a5)
+                singular = abs(sin_th5) <= SINGULAR
+                turn = s4 * np.sign(sin_th5)
+                th6, c6, s6 = 0.0, 1.0, 0.0
+                if not singular:
+                    th6, norm6 = np.arctan2(-fy * turn, fx * turn), np.hypot(fx, fy)
+                    c6, s6 = fx * turn / norm6, -fy * turn / norm6
+                x, y, cos3 = planar(c6, s6)
+                if singular and abs(cos3) > 1.0 + SLACK:  # θ6 is free: the one nearest 0
+                    best = -1  # that reaches
+                    for k in range(len(turns)):
+                        if abs(planar(np.cos(turns[k]), np.sin(turns[k]))[2]) <= 1.0 and (
+                                best < 0 or abs(turns[k]) < abs(turns[best])):
+                            best = k
+                    th6 = turns[best] if best >= 0 else 0.0
+                    x, y, cos3 = planar(np.cos(th6), np.sin(th6))
+                toward, roll = np.arctan2(y, x), np.arctan2(part[1, 0], part[0, 0])
+                c3 = boundary(cos3)
+                bend, s3 = np.arccos(c3), np.sqrt(1.0 - c3 * c3)  # θ3 = ±bend
+                for elbow in range(2):
+                    th3 = bend if elbow == 0 else -bend
+                    th2 = toward - np.arctan2(a3 * (s3 if elbow == 0 else -s3), a2 + a3 * c3)
+                    angles = out[t, shoulder_side, wrist, elbow]
+                    angles[0], angles[1], angles[2] = th1, th2, th3
+                    angles[3], angles[4], angles[5] = roll - th2 - th3, th5, th6

@@ -4,45 +4,22 @@ All functions take q of shape (n,) or (T, n) and return matching leading shapes.
 Forward kinematics is computed here once; the Jacobian and Newton–Euler read from it.
 
 The joint frames, the Jacobian and J̇ are loops over samples and joints compiled with
-numba (:func:`_compiled`: on the first call, cached on disk), so a single joint vector
-costs microseconds and a path of a thousand samples a fraction of a millisecond.
+numba (:func:`dynsim.serial._jit.compiled`: on the first call, cached on disk), so one
+joint vector costs microseconds and a path of a thousand samples a fraction of a millisecond.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property, wraps
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dynsim.errors import ShapeError
+from dynsim.serial._jit import compiled
 from dynsim.serial.chain import Chain
 from dynsim.specs.arm import ArmSpec
-
-
-def _compiled(function):
-    """``function`` compiled by numba on its first call, cached on disk where it can be.
-
-    numba is imported then, not with this module (it takes 0.3 s, which a command that
-    never computes kinematics should not pay); the compiled code is kept in numba's cache
-    beside the source, so a new process loads it instead of compiling again.
-    """
-    kernel = None
-
-    @wraps(function)
-    def call(*args):
-        nonlocal kernel
-        if kernel is None:
-            import numba
-
-            try:
-                kernel = numba.njit(cache=True)(function)
-            except RuntimeError:  # no writable place for numba's cache: compile in each process
-                kernel = numba.njit(function)
-        return kernel(*args)
-
-    return call
 
 
 def as_joint_array(chain: Chain, q: ArrayLike, name: str = "q") -> np.ndarray:
@@ -70,7 +47,7 @@ def joint_frames(chain: Chain, q: ArrayLike) -> np.ndarray:
     return frames.reshape(q.shape + (4, 4))
 
 
-@_compiled
+@compiled
 def _frames_kernel(origins, axes, prismatic, q, frames):
     """Joint frames (T, n, 4, 4) of q (T, n), written into ``frames`` (see joint_frames)."""
     local = np.empty((3, 4))  # origin_i · Motion_i, its last row [0, 0, 0, 1] left out
@@ -194,7 +171,7 @@ def _jacobians(chain: Chain, frames: np.ndarray, qd: ArrayLike | None
     return jac.reshape(batch + (6, n)), None if qd is None else jac_dot.reshape(batch + (6, n))
 
 
-@_compiled
+@compiled
 def _jacobian_kernel(frames, flange, axes, prismatic, qd, jac, jac_dot):
     """J (T, 6, n) of joint frames (T, n, 4, 4) into ``jac``; J̇ along q̇ into ``jac_dot``.
 
