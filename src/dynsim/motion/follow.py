@@ -13,8 +13,9 @@ import numpy as np
 
 from dynsim.errors import UnreachableError
 from dynsim.serial import ik
+from dynsim.serial._jit import compiled
 from dynsim.serial.robot import Robot
-from dynsim.spatial import wrap_angle
+from dynsim.spatial import TWO_PI, wrap_angle
 
 #: Pose error [m, rad] a joint path's samples are accepted within (:func:`ik.converged`).
 PATH_TOL = 1e-10
@@ -171,41 +172,16 @@ def _continue_branch(branches: np.ndarray, start: np.ndarray, lower: np.ndarray,
     ``branches`` (T, k, n) are every solution of every sample (NaN where none). The path
     takes at each sample the solution nearest the previous one extrapolated by its last
     step (angles modulo 2π: where two branches meet, as at a straight elbow, the one the
-    path moves on along, not the one it would bounce back on); it keeps
-    one branch index while that is the nearest, so the work is a few array passes plus one
-    per change of index (a singularity crossed). It stops before the first sample with no
-    solution within :data:`MAX_KNOT_DEVIATION` of the previous one (its branch met the
-    edge of the workspace) or outside the joint limits. A joint whose range holds more than
+    path moves on along, not the one it would bounce back on), in one compiled pass over the
+    samples (:func:`_branch_labels`). It stops before the first sample with no solution
+    within :data:`MAX_KNOT_DEVIATION` of the previous one (its branch met the edge of the
+    workspace) or outside the joint limits. A joint whose range holds more than
     a turn is shifted by whole turns if that keeps the whole path within its limits (the
     fewest turns from the start, which is the copy nearest the seed).
     """
-    count = len(branches)
-
-    def gap(x: np.ndarray, y: np.ndarray) -> np.ndarray:  # squared distance, inf if missing
-        d = (wrap_angle(x - y) ** 2).sum(axis=-1)
-        return np.where(np.isnan(d), np.inf, d)
-
-    labels = np.empty(count, dtype=int)
-    labels[0] = int(np.argmin(gap(branches[0], start)))
-    k, end, before = 0, count, start  # before: the path's sample before sample k
-    while k < count - 1:
-        own = labels[k]
-        path = branches[k:-1, own]  # samples k … T−2 on this index, each extrapolated by
-        ahead = path + wrap_angle(path - np.vstack([before, path[:-1]]))  # its last step
-        dist = gap(branches[k + 1:], ahead[:, None, :])  # (T−k−1, k)
-        nearest = dist.argmin(axis=1)
-        change = np.flatnonzero(nearest != own)
-        if not len(change):
-            labels[k + 1:] = own
-            break
-        j = k + 1 + int(change[0])
-        labels[k + 1:j] = own
-        other = nearest[change[0]]
-        jump = np.abs(wrap_angle(branches[j, other] - branches[j - 1, own])).max()
-        if jump > MAX_KNOT_DEVIATION or not np.isfinite(dist[change[0], other]):
-            end = j  # the branch ends at sample j: nothing near is left (a workspace edge)
-            break
-        labels[j], k, before = other, j, branches[j - 1, own]
+    labels = np.empty(len(branches), dtype=np.int64)
+    end = _branch_labels(np.ascontiguousarray(branches, dtype=float),
+                         np.asarray(start, dtype=float), MAX_KNOT_DEVIATION, labels)
     raw = branches[np.arange(end), labels[:end]]
     missing = np.isnan(raw).any(axis=1)  # the branch's solution vanished, none other near
     raw = raw[:int(np.argmax(missing))] if missing.any() else raw
@@ -216,6 +192,48 @@ def _continue_branch(branches: np.ndarray, start: np.ndarray, lower: np.ndarray,
     q = q + 2 * np.pi * np.where(least <= most, np.clip(0.0, least, most), 0.0)
     outside = ~np.all((q >= lower) & (q <= upper), axis=1)
     return q[:int(np.argmax(outside))] if outside.any() else q
+
+
+@compiled
+def _branch_labels(branches, start, max_jump, labels):
+    """The solution index of every sample of the path from ``start`` (see _continue_branch).
+
+    ``branches`` (T, k, n), NaN where missing. Sample j takes the solution nearest (squared
+    distance of the angles modulo 2π, a missing one infinitely far) the path's sample j−1
+    extrapolated by its last step (from ``start`` before sample 0), the first on a tie; where
+    that is another index than sample j−1's and more than ``max_jump`` [rad] from its
+    solution there (or every solution is missing), the path ends. Writes ``labels`` (T,) up
+    to the end and returns the end, the number of samples kept.
+    """
+    count, k, n = branches.shape
+    ahead = np.empty(n)
+    for i in range(n):  # sample 0: the solution nearest the start itself
+        ahead[i] = start[i]
+    own = -1
+    for j in range(count):
+        nearest, least = 0, np.inf
+        for c in range(k):
+            d = 0.0
+            for i in range(n):
+                x = branches[j, c, i] - ahead[i]
+                x -= TWO_PI * np.rint(x / TWO_PI)
+                d += x * x
+            if d < least:  # NaN (a missing solution) never is
+                nearest, least = c, d
+        if j > 0 and nearest != own:
+            jump = 0.0
+            for i in range(n):
+                x = branches[j, nearest, i] - branches[j - 1, own, i]
+                jump = max(jump, abs(x - TWO_PI * np.rint(x / TWO_PI)))
+            if not (jump <= max_jump and least < np.inf):  # nothing near is left
+                return j
+        own = nearest
+        labels[j] = own
+        for i in range(n):  # the path here extrapolated by its last step
+            last = branches[j, own, i]
+            x = last - (start[i] if j == 0 else branches[j - 1, labels[j - 1], i])
+            ahead[i] = last + (x - TWO_PI * np.rint(x / TWO_PI))
+    return count
 
 
 def _follow_knots(robot: Robot, poses: np.ndarray, t: np.ndarray, starts: np.ndarray,
