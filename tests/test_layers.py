@@ -3,7 +3,8 @@
 The order of the layers, lowest first (a unit is a top-level module or a package of
 ``src/dynsim``; each may import only units before it, and its own package):
 
-    errors < spatial < rigid < fields < data < _io < parallel < compile   (the bottom layer)
+    _jit < errors < spatial < rigid < fields < data < _io < parallel < compile   (the bottom
+    layer)
     < stewart < specs < catalog < serial < motion < geometry < plots < platforms < evaluation
     < sweep < cli
     < the package itself (dynsim/__init__.py, __main__.py)
@@ -20,7 +21,7 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "dynsim"
 
-LAYERS = ["errors", "spatial", "rigid", "fields", "data", "_io", "parallel", "compile",
+LAYERS = ["_jit", "errors", "spatial", "rigid", "fields", "data", "_io", "parallel", "compile",
           "stewart", "specs", "catalog", "serial", "motion", "geometry", "plots", "platforms",
           "evaluation", "sweep",
           "cli",

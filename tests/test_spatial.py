@@ -58,6 +58,25 @@ def test_inverse_and_log3():
     assert np.allclose(np.abs(w) / np.pi, [0.0, 0.6, 0.8])
 
 
+@pytest.mark.parametrize("angle", [np.pi, 3.0, 1.0, 1e-7])
+def test_log3_gives_back_the_rotation_about_any_axis(angle):
+    # Rodrigues' formula is the oracle: Rot(w / |w|, |w|) is R again, with |w| <= π; axes
+    # along each base direction pick each column of (R + I) / 2 at π. (Within 1e-6 of π,
+    # short of it, the axis from the skew part loses digits as round-off / sin θ.)
+    rng = np.random.default_rng(5)
+    k = np.vstack([np.eye(3), np.eye(3) + 0.1 * rng.normal(size=(3, 3)),
+                   rng.normal(size=(30, 3))])
+    k /= np.linalg.norm(k, axis=1, keepdims=True)
+    r = spatial.rot_axis(k, angle).reshape(3, 12, 3, 3)  # leading axes are kept
+    w = spatial.log3(r)
+    assert w.shape == (3, 12, 3)
+    size = np.linalg.norm(w, axis=-1)
+    assert np.all(size <= np.pi + 1e-15)
+    np.testing.assert_allclose(size, angle, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(spatial.rot_axis(w / size[..., None], size), r, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(spatial.log3(r[1, 2]), w[1, 2], rtol=0, atol=0)  # one (3, 3)
+
+
 @pytest.mark.parametrize("angle", [0.0, 1e-9, 1e-5])
 def test_log3_small_angles(angle):
     w = spatial.log3(spatial.rotz(angle))

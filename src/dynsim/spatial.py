@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dynsim._jit import compiled
+
 Array = NDArray[np.float64]
 
 
@@ -245,23 +247,39 @@ def log3(rot: ArrayLike) -> Array:
     Exact for angles in [0, π); at π the axis is recovered from the symmetric part.
     """
     r = np.asarray(rot, dtype=float)
-    w = 0.5 * np.stack([r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0],
-                        r[..., 1, 0] - r[..., 0, 1]], axis=-1)
-    sin = np.linalg.norm(w, axis=-1)
-    cos = np.clip((np.trace(r, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-    angle = np.arctan2(sin, cos)
-    small = sin < 1e-9
-    scale = np.where(small, 1.0 + angle**2 / 6.0, angle / np.where(small, 1.0, sin))
-    out = w * scale[..., None]
-    near_pi = small & (cos < 0)
-    if np.any(near_pi):
-        # axis from the largest column of (R + I) / 2 = k kᵀ at θ = π
-        b = (r[near_pi] + np.eye(3)) / 2.0
-        idx = np.argmax(np.diagonal(b, axis1=-2, axis2=-1), axis=-1)
-        col = np.take_along_axis(b, idx[:, None, None].repeat(3, axis=1), axis=2)[..., 0]
-        k = col / np.linalg.norm(col, axis=-1, keepdims=True)
-        out[near_pi] = k * np.pi
-    return out
+    flat = np.ascontiguousarray(r.reshape(-1, 3, 3))
+    out = np.empty((len(flat), 3))
+    _log3_kernel(flat, out)
+    return out.reshape(r.shape[:-2] + (3,))
+
+
+@compiled
+def _log3_kernel(r, out):
+    """The rotation vectors (N, 3) of rotations r (N, 3, 3) into ``out`` (see log3)."""
+    for t in range(r.shape[0]):
+        m = r[t]
+        wx, wy, wz = 0.5 * (m[2, 1] - m[1, 2]), 0.5 * (m[0, 2] - m[2, 0]), 0.5 * (m[1, 0] - m[0, 1])
+        sin = np.sqrt(wx * wx + wy * wy + wz * wz)
+        cos = (m[0, 0] + m[1, 1] + m[2, 2] - 1.0) / 2.0
+        cos = -1.0 if cos < -1.0 else (1.0 if cos > 1.0 else cos)
+        angle = np.arctan2(sin, cos)
+        if not sin < 1e-9:  # (NaN included: NaN out)
+            scale = angle / sin
+        elif not cos < 0:  # near 0: angle / sin to second order
+            scale = 1.0 + angle * angle / 6.0
+        else:  # near π: the axis from the largest column of (R + I) / 2 = k kᵀ
+            i = 0
+            for j in (1, 2):
+                if (m[j, j] + 1.0) / 2.0 > (m[i, i] + 1.0) / 2.0:
+                    i = j
+            cx = (m[0, i] + (1.0 if i == 0 else 0.0)) / 2.0
+            cy = (m[1, i] + (1.0 if i == 1 else 0.0)) / 2.0
+            cz = (m[2, i] + (1.0 if i == 2 else 0.0)) / 2.0
+            size = np.sqrt(cx * cx + cy * cy + cz * cz)
+            out[t, 0], out[t, 1], out[t, 2] = cx / size * np.pi, cy / size * np.pi, \
+                cz / size * np.pi
+            continue
+        out[t, 0], out[t, 1], out[t, 2] = wx * scale, wy * scale, wz * scale
 
 
 def rpy_rate_matrix(rpy: ArrayLike) -> Array:

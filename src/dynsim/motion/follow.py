@@ -11,9 +11,9 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from dynsim._jit import compiled
 from dynsim.errors import UnreachableError
 from dynsim.serial import ik
-from dynsim.serial._jit import compiled
 from dynsim.serial.robot import Robot
 from dynsim.spatial import TWO_PI, wrap_angle
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dynsim.serial._jit import compiled
+from dynsim._jit import compiled
 from dynsim.serial.chain import Chain
 from dynsim.serial.dh import DHTable, dh_table
 from dynsim.spatial import inverse, wrap_angle

@@ -4,7 +4,7 @@ All functions take q of shape (n,) or (T, n) and return matching leading shapes.
 Forward kinematics is computed here once; the Jacobian and Newton–Euler read from it.
 
 The joint frames, the Jacobian and J̇ are loops over samples and joints compiled with
-numba (:func:`dynsim.serial._jit.compiled`: on the first call, cached on disk), so one
+numba (:func:`dynsim._jit.compiled`: on the first call, cached on disk), so one
 joint vector costs microseconds and a path of a thousand samples a fraction of a millisecond.
 """
 
@@ -16,8 +16,8 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dynsim._jit import compiled
 from dynsim.errors import ShapeError
-from dynsim.serial._jit import compiled
 from dynsim.serial.chain import Chain
 from dynsim.specs.arm import ArmSpec
 
@@ -41,7 +41,7 @@ def joint_frames(chain: Chain, q: ArrayLike) -> np.ndarray:
     the translation ``k q`` (prismatic).
     """
     q = as_joint_array(chain, q)
-    flat = np.ascontiguousarray(q.reshape(-1, chain.dof))
+    flat = np.ascontiguousarray(q.reshape(-1, chain.dof), dtype=float)
     frames = np.empty(flat.shape + (4, 4))
     _frames_kernel(chain.origins, chain.axes, chain.prismatic, flat, frames)
     return frames.reshape(q.shape + (4, 4))

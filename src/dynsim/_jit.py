@@ -1,4 +1,4 @@
-"""numba for the serial hand path's inner loops, imported only when one of them first runs."""
+"""numba for the hand path's inner loops, imported when one of them first runs (bottom layer)."""
 
 from __future__ import annotations
 
