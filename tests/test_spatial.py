@@ -147,3 +147,28 @@ def test_matrix_to_quaternion_gives_back_the_rotation():
     assert np.abs(back - rot).max() < 1e-14
     assert np.allclose(w**2 + x**2 + y**2 + z**2, 1.0, atol=1e-15) and np.all(w >= 0)
     assert np.allclose(np.abs(w), np.abs(np.cos(angles / 2)), atol=1e-12)
+
+
+def test_is_rigid_is_its_definition_entry_by_entry():
+    # the definition, in numpy, is the oracle of the compiled check: finite, |RᵀR − I| and
+    # |last row − [0, 0, 0, 1]| within atol entry by entry, det R > 0
+    rng = np.random.default_rng(6)
+    tf = spatial.pose_to_matrix(rng.normal(size=(600, 3)), rng.uniform(-3, 3, size=(600, 3)))
+    tf = tf.reshape(6, 100, 4, 4)
+    tf[0] += rng.normal(scale=3e-10, size=(100, 4, 4))  # around the tolerance, every entry
+    tf[1, :, :3, 0] *= -1  # reflections
+    tf[2, :, rng.integers(4, size=100), rng.integers(4, size=100)] = np.nan
+    tf[3, :50, 0, 0], tf[3, 50:, 3, 3] = np.inf, 1.0 + 2e-9
+    tf[4, :, :3, :3] *= 0.0
+    rot = tf[..., :3, :3]
+    with np.errstate(invalid="ignore"):
+        expect = (np.all(np.isfinite(tf), axis=(-2, -1))
+                  & np.all(np.abs(np.swapaxes(rot, -1, -2) @ rot - np.eye(3)) <= 1e-9,
+                           axis=(-2, -1))
+                  & (np.linalg.det(np.nan_to_num(rot, posinf=0.0)) > 0)
+                  & np.all(np.abs(tf[..., 3, :] - [0, 0, 0, 1]) <= 1e-9, axis=-1))
+    got = spatial.is_rigid(tf)
+    assert got.shape == (6, 100) and 0 < got[0].sum() < 100 and got[5].all()
+    np.testing.assert_array_equal(got, expect)
+    assert spatial.is_rigid(tf[5, 0]) and not spatial.is_rigid(tf[1, 0])
+    assert spatial.is_rigid(tf[0] * [1, 1, 1, 1], atol=1e-7).all()

@@ -220,14 +220,30 @@ def is_rigid(tf: ArrayLike, atol: float = 1e-9) -> NDArray[np.bool_]:
     tf = np.asarray(tf, dtype=float)
     if tf.shape[-2:] != (4, 4):
         return np.zeros(tf.shape[:-2], dtype=bool)
-    with np.errstate(invalid="ignore"):
-        rot = tf[..., :3, :3]
-        gram = np.swapaxes(rot, -1, -2) @ rot
-        ok = np.all(np.abs(gram - np.eye(3)) <= atol, axis=(-2, -1))
-        ok &= np.linalg.det(np.where(np.isfinite(rot), rot, 0.0)) > 0
-        ok &= np.all(np.abs(tf[..., 3, :] - [0.0, 0.0, 0.0, 1.0]) <= atol, axis=-1)
-        ok &= np.all(np.isfinite(tf), axis=(-2, -1))
-    return ok
+    flat = np.ascontiguousarray(tf.reshape(-1, 4, 4))
+    ok = np.empty(len(flat), dtype=bool)
+    _rigid_kernel(flat, float(atol), ok)
+    return ok.reshape(tf.shape[:-2])[()]
+
+
+@compiled
+def _rigid_kernel(tf, atol, ok):
+    """Whether each transform of tf (N, 4, 4) is finite and rigid, into ``ok`` (see is_rigid)."""
+    for t in range(tf.shape[0]):
+        m = tf[t]
+        good = True
+        for i in range(4):
+            for j in range(4):
+                good = good and np.isfinite(m[i, j])
+        for i in range(3):
+            for j in range(3):  # (RᵀR)_ij
+                gram = m[0, i] * m[0, j] + m[1, i] * m[1, j] + m[2, i] * m[2, j]
+                good = good and abs(gram - (1.0 if i == j else 0.0)) <= atol
+        det = (m[0, 0] * (m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1])
+               - m[0, 1] * (m[1, 0] * m[2, 2] - m[1, 2] * m[2, 0])
+               + m[0, 2] * (m[1, 0] * m[2, 1] - m[1, 1] * m[2, 0]))
+        ok[t] = (good and det > 0 and abs(m[3, 0]) <= atol and abs(m[3, 1]) <= atol
+                 and abs(m[3, 2]) <= atol and abs(m[3, 3] - 1.0) <= atol)
 
 
 def rotation_error(r_actual: ArrayLike, r_target: ArrayLike) -> Array:
