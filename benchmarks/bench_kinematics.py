@@ -10,8 +10,9 @@ then the first branch of ``path_branches`` of arms that take the other IK paths 
 spherical-wrist closed form, 7-DOF redundancy, damped least squares through knots).
 CPU times of this process, best of ``--repeat``.
 
-``--compile`` also times, in fresh processes, the first forward kinematics call with an
-empty numba cache (compiling) and then with that cache (loading).
+``--compile`` also times, in fresh processes, importing dynsim, loading the UR5 and the
+task, its first branch and J̇: with an empty numba cache (every kernel on that way compiled)
+and then with that cache (loaded).
 """
 
 from __future__ import annotations
@@ -39,14 +40,17 @@ OTHERS = {"puma560": "closed form, spherical wrist", "panda": "7-DOF, redundant_
           "xarm7": "7-DOF, redundant_branches",
           "stanford_arm": "prismatic joint, knots"}
 
-FIRST_CALL = ("import time, numpy as np, dynsim; from dynsim.serial import kinematics as k; "
-              "c = dynsim.load_robot('ur5').chain; s = time.perf_counter(); "
-              "k.jacobian_derivative(c, k.joint_frames(c, np.zeros(6)), np.zeros(6)); "
+FIRST_CALL = ("import time; s = time.perf_counter(); import dynsim; "
+              "from dynsim.motion.cartesian import cartesian_path; "
+              "from dynsim.motion.follow import path_branches; "
+              "r = dynsim.load_robot('ur5'); t = dynsim.load_task('default'); "
+              "p = cartesian_path(t).in_frame(t.base_for('ur5')); "
+              "q = next(path_branches(r, p.poses, p.t)); r.state(q).jacobian_dot(q); "
               "print(time.perf_counter() - s)")
 
 
 def first_call_seconds(cache: str) -> float:
-    """Wall time [s] of the first joint frames, J and J̇ in a fresh process with that cache."""
+    """Wall time [s] of a fresh process's first UR5 branch and J̇ (imports, loading, numba)."""
     env = dict(os.environ, NUMBA_CACHE_DIR=cache)
     out = subprocess.run([sys.executable, "-c", FIRST_CALL], env=env, check=True,
                          capture_output=True, text=True).stdout
@@ -112,9 +116,8 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as cache:
             compiling = first_call_seconds(cache)
             loading = first_call_seconds(cache)
-        print(f"\nfirst joint frames + J + J̇ of a fresh process: {compiling:.2f} s with an empty "
-              f"numba cache (compiling), {loading:.3f} s from the cache (importing numba "
-              "included)")
+        print(f"\na fresh process, import to the first UR5 branch and J̇: {compiling:.2f} s with "
+              f"an empty numba cache (compiling), {loading:.2f} s with it (loading)")
 
 
 if __name__ == "__main__":
