@@ -32,6 +32,18 @@ def test_a_wrist_singularity_crossed_between_the_first_two_samples_keeps_the_bra
     np.testing.assert_allclose(out, q, atol=1e-9)
 
 
+def test_a_change_of_branch_while_a_joint_passes_a_half_turn_keeps_the_path(robot_by_name):
+    """As above, and q1 passes π between the same two samples, where the closed form's
+    angles (wrapped to [−π, π]) jump by a full turn: the change of index is judged on the
+    angles modulo 2π (a step of 0.0015 rad), so the path carries on, unwrapped past π."""
+    robot = robot_by_name("ur5")
+    q, t = _line([np.pi - 0.001, -1.2, 1.4, -0.8, 0.001, 0.4],
+                 [np.pi + 0.3, -1.0, 1.2, -0.5, -0.3, 0.9], 201)
+    assert q[0, 0] < np.pi < q[1, 0] and q[0, 4] > 0.0 > q[1, 4]
+    out = follow_path(robot, robot.forward_kinematics(q), t, seed=q[0])
+    np.testing.assert_allclose(out, q, atol=1e-9)
+
+
 def test_the_wrist_then_the_elbow_crossed_two_samples_apart_keep_the_path(robot_by_name):
     """θ5 crosses 0 between samples 99 and 100 (a change of branch index), the elbow goes
     straight (q3 = 0) between samples 101 and 102. Right after the first change the
