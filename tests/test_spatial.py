@@ -13,6 +13,16 @@ def test_rot_axis_matches_elementary_rotations():
     assert np.allclose(spatial.roty(th)[:, 0, 2], s)
 
 
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3)])
+def test_the_elementary_rotations_are_rot_axis_about_the_base_axes(shape):
+    # rotx/roty/rotz write their entries directly: Rodrigues' formula is their oracle
+    th = np.random.default_rng(4).uniform(-4, 4, size=shape)
+    for axis, rot in zip(np.eye(3), (spatial.rotx, spatial.roty, spatial.rotz), strict=True):
+        got = rot(th)
+        assert got.shape == shape + (3, 3)
+        np.testing.assert_allclose(got, spatial.rot_axis(axis, th), rtol=0, atol=1e-15)
+
+
 def test_rot_axis_is_a_rotation_about_its_axis():
     rng = np.random.default_rng(0)
     k = rng.normal(size=(20, 3))
@@ -46,6 +56,25 @@ def test_inverse_and_log3():
     w = spatial.log3(spatial.rot_axis([0.0, 0.6, 0.8], np.pi))
     assert np.isclose(np.linalg.norm(w), np.pi)
     assert np.allclose(np.abs(w) / np.pi, [0.0, 0.6, 0.8])
+
+
+@pytest.mark.parametrize("angle", [np.pi, 3.0, 1.0, 1e-7])
+def test_log3_gives_back_the_rotation_about_any_axis(angle):
+    # Rodrigues' formula is the oracle: Rot(w / |w|, |w|) is R again, with |w| <= π; axes
+    # along each base direction pick each column of (R + I) / 2 at π. (Within 1e-6 of π,
+    # short of it, the axis from the skew part loses digits as round-off / sin θ.)
+    rng = np.random.default_rng(5)
+    k = np.vstack([np.eye(3), np.eye(3) + 0.1 * rng.normal(size=(3, 3)),
+                   rng.normal(size=(30, 3))])
+    k /= np.linalg.norm(k, axis=1, keepdims=True)
+    r = spatial.rot_axis(k, angle).reshape(3, 12, 3, 3)  # leading axes are kept
+    w = spatial.log3(r)
+    assert w.shape == (3, 12, 3)
+    size = np.linalg.norm(w, axis=-1)
+    assert np.all(size <= np.pi + 1e-15)
+    np.testing.assert_allclose(size, angle, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(spatial.rot_axis(w / size[..., None], size), r, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(spatial.log3(r[1, 2]), w[1, 2], rtol=0, atol=0)  # one (3, 3)
 
 
 @pytest.mark.parametrize("angle", [0.0, 1e-9, 1e-5])
@@ -118,3 +147,28 @@ def test_matrix_to_quaternion_gives_back_the_rotation():
     assert np.abs(back - rot).max() < 1e-14
     assert np.allclose(w**2 + x**2 + y**2 + z**2, 1.0, atol=1e-15) and np.all(w >= 0)
     assert np.allclose(np.abs(w), np.abs(np.cos(angles / 2)), atol=1e-12)
+
+
+def test_is_rigid_is_its_definition_entry_by_entry():
+    # the definition, in numpy, is the oracle of the compiled check: finite, |RᵀR − I| and
+    # |last row − [0, 0, 0, 1]| within atol entry by entry, det R > 0
+    rng = np.random.default_rng(6)
+    tf = spatial.pose_to_matrix(rng.normal(size=(600, 3)), rng.uniform(-3, 3, size=(600, 3)))
+    tf = tf.reshape(6, 100, 4, 4)
+    tf[0] += rng.normal(scale=3e-10, size=(100, 4, 4))  # around the tolerance, every entry
+    tf[1, :, :3, 0] *= -1  # reflections
+    tf[2, :, rng.integers(4, size=100), rng.integers(4, size=100)] = np.nan
+    tf[3, :50, 0, 0], tf[3, 50:, 3, 3] = np.inf, 1.0 + 2e-9
+    tf[4, :, :3, :3] *= 0.0
+    rot = tf[..., :3, :3]
+    with np.errstate(invalid="ignore"):
+        expect = (np.all(np.isfinite(tf), axis=(-2, -1))
+                  & np.all(np.abs(np.swapaxes(rot, -1, -2) @ rot - np.eye(3)) <= 1e-9,
+                           axis=(-2, -1))
+                  & (np.linalg.det(np.nan_to_num(rot, posinf=0.0)) > 0)
+                  & np.all(np.abs(tf[..., 3, :] - [0, 0, 0, 1]) <= 1e-9, axis=-1))
+    got = spatial.is_rigid(tf)
+    assert got.shape == (6, 100) and 0 < got[0].sum() < 100 and got[5].all()
+    np.testing.assert_array_equal(got, expect)
+    assert spatial.is_rigid(tf[5, 0]) and not spatial.is_rigid(tf[1, 0])
+    assert spatial.is_rigid(tf[0] * [1, 1, 1, 1], atol=1e-7).all()

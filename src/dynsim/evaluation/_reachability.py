@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dynsim._jit import compiled
+from dynsim._jit import compiled_now
 
 #: Bound on |u| = |r̈| of every stage [1/s²] (toppra's seidel wrapper's variable bound).
 U_BOUND = 1e8
@@ -153,11 +153,11 @@ def _forward(a, b, c, sets, r):
     return xs
 
 
-_u_range = compiled(_u_range)
-_x_bounds = compiled(_x_bounds)
-_x_end = compiled(_x_end)
-_controllable_sets = compiled(_controllable_sets)
-_forward = compiled(_forward)
+_u_range = compiled_now(_u_range)
+_x_bounds = compiled_now(_x_bounds)
+_x_end = compiled_now(_x_end)
+_controllable_sets = compiled_now(_controllable_sets)
+_forward = compiled_now(_forward)
 
 
 def parameterize(a: np.ndarray, b: np.ndarray, c: np.ndarray, x_bound: np.ndarray,

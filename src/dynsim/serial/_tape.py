@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from dynsim._jit import compiled
+from dynsim._jit import compiled_now
 
 
 class Value:
@@ -229,4 +229,4 @@ def _replay_compiled():
     from numba.extending import overload
 
     overload(_apply)(_apply_loop)
-    return compiled(_replay)
+    return compiled_now(_replay)
