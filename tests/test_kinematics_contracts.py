@@ -13,7 +13,7 @@ import pytest
 from _mechanics import derivative, sine_trajectory
 
 from dynsim.errors import ShapeError
-from dynsim.serial.kinematics import arm_state, forward_kinematics, manipulability
+from dynsim.serial.kinematics import arm_state, dexterity, forward_kinematics
 
 
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "ur5", "panda"])
@@ -42,30 +42,54 @@ def test_the_arm_state_is_the_forward_kinematics_and_jacobian_at_q(robot_by_name
 
 
 @pytest.mark.parametrize("n", [3, 6, 7])
-def test_manipulability_is_the_product_of_the_scaled_singular_values(n):
-    """sqrt(det(J Jᵀ)) for n >= 6 and sqrt(det(Jᵀ J)) for fewer joints are both the product
-    of J's singular values, with the linear rows divided by the length; the caller's J is
-    left as it was."""
+def test_dexterity_is_read_from_the_scaled_singular_values(n):
+    """Manipulability: sqrt(det(J Jᵀ)) for n >= 6 and sqrt(det(Jᵀ J)) for fewer joints, both
+    the product of J's singular values; inverse condition number σ_min / σ_max; with the
+    linear rows divided by the length; the caller's J is left as it was."""
     jac = np.random.default_rng(n).normal(size=(4, 6, n))
     before = jac.copy()
     scaled = jac.copy()
     scaled[:, :3, :] /= 0.8
-    expected = np.prod(np.linalg.svd(scaled, compute_uv=False), axis=-1)
-    np.testing.assert_allclose(manipulability(jac, 0.8), expected, rtol=1e-12)
+    sv = np.linalg.svd(scaled, compute_uv=False)
+    conditioning, manipulability = dexterity(jac, 0.8)
+    np.testing.assert_allclose(manipulability, np.prod(sv, axis=-1), rtol=1e-12)
+    np.testing.assert_allclose(conditioning, sv[:, -1] / sv[:, 0], rtol=1e-12)
     np.testing.assert_array_equal(jac, before)
-    assert manipulability(jac[0], 0.8) == pytest.approx(expected[0], rel=1e-12)
+    one = dexterity(jac[0], 0.8)
+    assert one[0] == pytest.approx(conditioning[0], rel=1e-12)
+    assert one[1] == pytest.approx(manipulability[0], rel=1e-12)
     unscaled = np.prod(np.linalg.svd(jac, compute_uv=False), axis=-1)
-    np.testing.assert_allclose(manipulability(jac), unscaled, rtol=1e-12)
-    # a Jacobian written out by hand, in integers
-    assert manipulability(2 * np.eye(6, dtype=int), 2.0) == pytest.approx(8.0, rel=1e-15)
+    np.testing.assert_allclose(dexterity(jac)[1], unscaled, rtol=1e-12)
+    # a Jacobian written out by hand, in integers: 2 I with the linear rows halved
+    assert dexterity(2 * np.eye(6, dtype=int), 2.0) == pytest.approx((0.5, 8.0), rel=1e-15)
+    assert dexterity(np.diag([1.0, 1, 1, 4, 4, 4]), 0.5) == pytest.approx((0.5, 512.0),
+                                                                          rel=1e-15)
+
+
+@pytest.mark.parametrize("smallest", [0.05, 0.012, 0.008, 1e-3, 1e-6, 1e-9, 1e-13])
+def test_the_inverse_condition_number_is_exact_close_to_a_singularity(smallest):
+    """J = U diag(1, ..., smallest) Vᵀ (random orthogonal U, V): σ_min / σ_max and Π σ are
+    those of J's SVD to 1e-12 relative however small σ_min, on either side of the Gram
+    floor."""
+    rng = np.random.default_rng(7)
+    u, _ = np.linalg.qr(rng.normal(size=(3, 6, 6)))
+    v, _ = np.linalg.qr(rng.normal(size=(3, 6, 6)))
+    sv = np.array([1.0, 0.8, 0.6, 0.5, 0.3, smallest])
+    jac = u @ (sv[:, None] * np.swapaxes(v, 1, 2))
+    conditioning, manipulability = dexterity(jac)
+    exact = np.linalg.svd(jac, compute_uv=False)
+    np.testing.assert_allclose(conditioning, exact[:, -1] / exact[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(manipulability, np.prod(exact, axis=1), rtol=1e-12)
+    assert abs(conditioning - smallest).max() < 1e-14  # J rounded: ~n eps off
 
 
 def test_a_singular_jacobian_measures_zero_not_nan():
     """Rank 5 (two equal columns): det(J Jᵀ) is zero up to round-off, of either sign."""
     jac = np.random.default_rng(1).normal(size=(20, 6, 6))
     jac[:, :, 5] = jac[:, :, 4]
-    measure = manipulability(jac)
-    assert np.all(np.isfinite(measure)) and measure.max() < 1e-5
+    conditioning, manipulability = dexterity(jac)
+    assert np.all(np.isfinite(manipulability)) and manipulability.max() < 1e-5
+    assert np.all(np.isfinite(conditioning)) and conditioning.max() < 1e-14
 
 
 @pytest.mark.parametrize(("q", "message"), [

@@ -125,14 +125,14 @@ def test_a_time_optimal_timing_over_a_limit_is_kept_with_a_warning(robot_by_name
 
 def test_a_path_close_to_a_singularity_is_a_reason_with_its_time_and_value(
         robot_by_name, task, monkeypatch):
-    conditioning = plan_module._conditioning
+    dexterity = plan_module.dexterity
 
     def through_a_singularity(jac, length):
-        values = conditioning(jac, length)
-        values[len(values) // 2] = 0.004
-        return values
+        conditioning, manipulability = dexterity(jac, length)
+        conditioning[len(conditioning) // 2] = 0.004
+        return conditioning, manipulability
 
-    monkeypatch.setattr(plan_module, "_conditioning", through_a_singularity)
+    monkeypatch.setattr(plan_module, "dexterity", through_a_singularity)
     ev = _quick(robot_by_name("ur10"), task)
     (reason,) = [r for r in ev.reasons if r.kind == "singularity"]
     t = ev.motion.t[len(ev.motion.t) // 2]

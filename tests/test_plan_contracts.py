@@ -146,12 +146,12 @@ def test_joint_rates_of_a_redundant_arm_without_pull_are_the_minimum_norm_rates(
 def test_an_isotropic_gantry_is_perfectly_conditioned_at_any_reach():
     """Three orthogonal slides (no angular rows): inverse condition number 1 whatever the
     reach the linear rows are divided by."""
-    from dynsim.motion.plan import _conditioning
+    from dynsim.serial.kinematics import dexterity
 
     jac = np.zeros((2, 6, 3))
     jac[:, :3, :] = np.eye(3)
     for length in (0.5, 2.0):
-        np.testing.assert_allclose(_conditioning(jac, length), 1.0, rtol=1e-15)
+        np.testing.assert_allclose(dexterity(jac, length)[0], 1.0, rtol=1e-15)
 
 
 def test_a_redundant_arm_s_path_derivatives_are_zero_at_rest_too(robot_by_name, task):

@@ -25,7 +25,7 @@ from dynsim.motion.follow import path_branches
 from dynsim.motion.redundant import NULL_SPACE_GAIN, redundant_branches
 from dynsim.rigid import GRAVITY, Payload
 from dynsim.serial import ik
-from dynsim.serial.kinematics import ArmState, manipulability
+from dynsim.serial.kinematics import ArmState, dexterity
 from dynsim.serial.robot import Robot
 from dynsim.specs.task import Task
 
@@ -231,10 +231,10 @@ class Branch:
                                                           setting.d2x))
         qdd = dq_dr * path.rdd[:, None] + d2q_dr2 * (path.rd**2)[:, None]
         err = ik.pose_error(state.flange, path.poses)
+        conditioning, manipulability = dexterity(jac, robot.characteristic_length)
         return Motion(robot=robot.name, task=self.task, t=path.t, poses=path.poses, q=q,
                       qd=self.qd, qdd=qdd,
-                      conditioning=_conditioning(jac, robot.characteristic_length),
-                      manipulability=manipulability(jac, robot.characteristic_length),
+                      conditioning=conditioning, manipulability=manipulability,
                       base=self.base,
                       gravity=self.base[:3, :3].T @ np.asarray(setting.gravity, float),
                       payload=self.payload, ik_error=np.abs(err).max(axis=1),
@@ -305,10 +305,3 @@ def _second_rates(state: ArmState, rates: _Rates, twist: np.ndarray,
     qdd = pinv_dot @ twist[..., None] + pinv @ accel[..., None] + null_dot @ rates.z[..., None] \
         + rates.null @ (-rates.gain * qd)[..., None]
     return qdd[..., 0]
-
-
-def _conditioning(jac: np.ndarray, length: float) -> np.ndarray:
-    j = np.array(jac)
-    j[:, :3, :] /= length
-    sv = np.linalg.svd(j, compute_uv=False)
-    return sv[:, -1] / np.maximum(sv[:, 0], 1e-300)

@@ -234,17 +234,36 @@ def _jacobian_kernel(frames, flange, axes, prismatic, qd, jac, jac_dot):
                     omega[r] += z[i, r] * qd[t, i]
 
 
-def manipulability(jac: np.ndarray, length: float = 1.0) -> np.ndarray:
-    """Yoshikawa's measure sqrt(det(J Jᵀ)) with the linear rows divided by ``length`` [m].
+def dexterity(jac: np.ndarray, length: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse condition number and Yoshikawa's measure of J, linear rows divided by ``length``.
 
-    Dividing the linear rows by a characteristic length (e.g. the reach) makes J
-    dimensionless, so the measure compares across robots. Shape (...,) for J (..., 6, n);
-    for n < 6 the measure uses JᵀJ instead.
+    Dividing the linear rows by a characteristic length [m] (e.g. the reach) makes J
+    dimensionless, so both compare across robots. From J's singular values σ: the inverse
+    condition number σ_min / σ_max (1 = isotropic, 0 = singular) and the manipulability
+    Π σ = sqrt(det(J Jᵀ)) (sqrt(det(Jᵀ J)) for n < 6).
+
+    The σ² are the eigenvalues of the smaller Gram matrix (J Jᵀ, or Jᵀ J for n < 6), two
+    thirds of the SVD's cost, whose rounding costs σ_min about eps · (σ_max / σ_min)²
+    relative: ~1e-12 where the inverse condition number is at least :data:`GRAM_FLOOR`;
+    below it (close to a singularity, where it is reported) the SVD of J itself is taken.
+
+    Returns:
+        (inverse condition number, manipulability), each of shape (...,) for J (..., 6, n).
     """
     j = np.array(jac, dtype=float)
     j[..., :3, :] /= length
-    gram = j @ np.swapaxes(j, -1, -2) if j.shape[-1] >= 6 else np.swapaxes(j, -1, -2) @ j
-    return np.sqrt(np.maximum(np.linalg.det(gram), 0.0))
+    jt = np.swapaxes(j, -1, -2)
+    gram = j @ jt if j.shape[-1] >= j.shape[-2] else jt @ j
+    sv = np.sqrt(np.maximum(np.linalg.eigvalsh(gram), 0.0))[..., ::-1]  # largest first
+    close = sv[..., -1] < GRAM_FLOOR * sv[..., 0]
+    if np.any(close):
+        sv[close] = np.linalg.svd(j[close], compute_uv=False)
+    return sv[..., -1] / np.maximum(sv[..., 0], 1e-300), np.prod(sv, axis=-1)
+
+
+#: Inverse condition number below which :func:`dexterity` takes the SVD of J (that of a
+#: reported near-singularity, :data:`dynsim.motion.plan.SINGULAR_THRESHOLD`).
+GRAM_FLOOR = 0.01
 
 
 @dataclass(frozen=True, eq=False)
