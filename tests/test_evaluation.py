@@ -358,3 +358,19 @@ def test_max_payload_of_a_task_without_payload_is_a_point_mass_at_its_centre(rob
     point = max_payload(robot, replace(task, payload_inertia=np.zeros((3, 3))))
     assert none.torque_kg == pytest.approx(point.torque_kg, rel=1e-12)
     assert (none.joint, none.time_s) == (point.joint, point.time_s)
+
+
+def test_a_peak_reached_twice_is_reported_where_it_is_first_reached():
+    """Two equal peaks but for rounding (a path that repeats itself): the first sample is
+    reported whichever is larger by an ulp, the value at least the largest sample; a peak
+    larger by more than rounding wins."""
+    t = np.linspace(0.0, 4.0, 9)
+    ratio = np.array([0.1, 0.5, 0.9, 0.5, 0.1, 0.5, 0.9, 0.5, 0.1])[:, None]
+    for second in (np.nextafter(0.9, 1.0), 0.9, np.nextafter(0.9, 0.0)):
+        bumped = ratio.copy()
+        bumped[6, 0] = second
+        peak, worst = peak_ratios(t, None, bumped)
+        assert worst[0] == 2 and peak[0] >= bumped.max()  # never below a sample
+    bumped[6, 0] = 0.9 * (1 + 1e-9)
+    assert peak_ratios(t, None, bumped)[1][0] == 6
+    assert peak_ratios(t, None, np.zeros((9, 1)))[1][0] == 0

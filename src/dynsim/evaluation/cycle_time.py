@@ -121,12 +121,22 @@ def refine_least(t: np.ndarray, segment: np.ndarray | None, y: np.ndarray, k: in
     return -refine_peak(t, segment, -finite, k)
 
 
+#: Relative difference below which two samples' ratios are the same peak (rounding).
+PEAK_TIE = 1e-12
+
+
 def peak_ratios(t: np.ndarray, segment: np.ndarray | None,
                 ratio: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each joint's peak of ``ratio`` (T, n), refined between samples, and its sample index."""
-    worst = np.argmax(ratio, axis=0)
+    """Each joint's peak of ``ratio`` (T, n) >= 0, refined between samples, and its sample.
+
+    The sample is the first within :data:`PEAK_TIE` (relative) of the largest: a path that
+    repeats itself (cycles, a return along the same line) reaches one peak more than once,
+    equal but for rounding, and which is reported must not depend on the rounding.
+    """
+    top = ratio.max(axis=0)
+    worst = np.argmax(ratio >= top * (1.0 - PEAK_TIE), axis=0)
     peaks = np.array([refine_peak(t, segment, ratio[:, j], int(k)) for j, k in enumerate(worst)])
-    return peaks, worst
+    return np.maximum(peaks, top), worst  # never below a sample, whichever was the first
 
 
 def max_speed_scale(parts: TorqueParts, qd: np.ndarray, effort_limits: np.ndarray,
