@@ -339,19 +339,20 @@ class CollisionScene:
                 j = model.parents[j]
             return out
 
-        coeff = np.zeros((len(self.pairs), len(self.chain_ids)))
-        for k, p in enumerate(self.pairs):
-            pa, pb = path(gm.geometryObjects[p.a].parentJoint), \
-                path(gm.geometryObjects[p.b].parentJoint)
-            common = set(pa) & set(pb)
-            for chain, obj in ((pa, p.a), (pb, p.b)):
-                own = [j for j in chain if j not in common]  # outermost first
-                reach = radius[obj]
-                for j in own:  # from the body inward: R_j grows by each joint's offset
-                    if j in column:
-                        coeff[k, column[j]] += 1.0 if prismatic[j] else reach
-                    reach += offset[j] + slide[j]
-        return coeff
+        # per object, for each chain joint out from it to the root: 1 (sliding) or R_j, and
+        # whether the joint carries it; a pair's own joints are those carrying one, not both
+        value = np.zeros((len(gm.geometryObjects), len(self.chain_ids)))
+        carries = np.zeros(value.shape, dtype=bool)
+        for o, obj in enumerate(gm.geometryObjects):
+            reach = radius[o]
+            for j in path(obj.parentJoint):  # from the body inward: R_j grows by each offset
+                if j in column:
+                    value[o, column[j]] = 1.0 if prismatic[j] else reach
+                    carries[o, column[j]] = True
+                reach += offset[j] + slide[j]
+        a = np.array([p.a for p in self.pairs], dtype=int)
+        b = np.array([p.b for p in self.pairs], dtype=int)
+        return (value[a] + value[b]) * ~(carries[a] & carries[b])
 
     # -- evaluation ------------------------------------------------------------------
     def place(self, q: np.ndarray) -> None:
