@@ -32,6 +32,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -76,8 +77,11 @@ def placements(base: np.ndarray):
         yield moved
 
 
-def line(label: str, seconds: float, unit: float, target: str) -> str:
-    text = f"{label:58s} {seconds:9.4f} s {seconds / unit:8.2f} units"
+def line(label: str, seconds: float, unit: Callable[[], float], target: str) -> str:
+    """One result, in seconds and in the unit measured again now (``unit()``): this machine's
+    speed drifts by tens of percent over a minute, so each ratio takes its own unit."""
+    now = unit()
+    text = f"{label:58s} {seconds:9.4f} s {seconds / now:6.2f} units of {now * 1e3:5.2f} ms"
     return f"{text}   target {target}" if target else text
 
 
@@ -88,10 +92,15 @@ def main() -> None:
     args = parser.parse_args()
     ur5 = dynsim.load_robot("ur5")
     loop, (q, qd, qdd) = rnea_loop(ur5, 10_000)
-    unit = best_cpu(loop, args.repeat)
+    start = best_cpu(loop, args.repeat)
+
+    def unit() -> float:
+        return best_cpu(loop, args.repeat)
+
     print(f"pinocchio {pin.__version__}, numpy {np.__version__}, {os.cpu_count()} cores, "
           f"load average {os.getloadavg()[0]:.1f}; best of {args.repeat}")
-    print(f"unit: loop of 10,000 pin.rnea calls (UR5) = {unit * 1e3:.2f} ms\n")
+    print(f"unit: loop of 10,000 pin.rnea calls (UR5) = {start * 1e3:.2f} ms now (each line "
+          "below takes the unit measured again right after it)\n")
 
     task = dynsim.load_task("default")
     robots = [dynsim.load_robot(name) for name in catalog()]
@@ -138,6 +147,7 @@ def main() -> None:
                (t_plots - t_plain) / figures, unit, "well under half of 0.34–0.40 s"))
 
     if args.no_cli:
+        print(f"\nunit at the end: {unit() * 1e3:.2f} ms")
         return
     for extra, label, target in (
             (["--fixed-base"], "fixed bases", "<= 4 s"),
@@ -145,14 +155,17 @@ def main() -> None:
         out = Path(tempfile.mkdtemp()) / "out"
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(
             [str(Path(dynsim.__file__).resolve().parents[1])] + sys.path))
-        start = time.perf_counter()
+        began = time.perf_counter()
         subprocess.run([sys.executable, "-m", "dynsim", "compare", "--out", str(out), *extra],
                        check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        wall = time.perf_counter() - start
+        wall = time.perf_counter() - began
         figures = len(list(out.rglob("*.png")))
         shutil.rmtree(out.parent, ignore_errors=True)
         print(line(f"dynsim compare, {label}, every output ({figures} figures), wall", wall,
                    unit, f"{target} (load average {os.getloadavg()[0]:.1f})"))
+
+    print(f"\nunit at the end: {unit() * 1e3:.2f} ms")
+
 
 if __name__ == "__main__":
     main()

@@ -58,6 +58,11 @@ def motor_torques(chain: Chain, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
 #: batch runs at the speed of a short one.
 CHUNK = 1024
 
+#: Samples whose inputs (cos, sin, rates and accelerations of every joint: 4n rows) are
+#: prepared at once, under 1 MB for six joints, so a long batch runs at the per-sample speed
+#: of a short one.
+SLAB = 4 * CHUNK
+
 #: Compiled recursions kept per thread (a few chains × motion patterns) [-].
 PROGRAMS_KEPT = 16
 
@@ -184,13 +189,15 @@ def _replayed(bodies: list[tuple], bodies_key: str, prismatic: np.ndarray, qt: n
     program, present, constant = _program(bodies, bodies_key, tuple(prismatic.tolist()),
                                           tuple(moving.tolist()), tuple(accelerating.tolist()),
                                           tuple(g.tolist()))
-    angles = qt[~prismatic]
-    inputs = np.concatenate([qt[prismatic], np.cos(angles), np.sin(angles), qdt[moving],
-                             qddt[accelerating]])  # in the order recorded
     tau = np.zeros(qt.shape)
     for i, value in constant.items():  # a τ that no joint variable enters (a sliding joint)
         tau[i] = value
-    tau[present] = program.run(inputs)
+    for start in range(0, qt.shape[1], SLAB):  # the inputs of a slab stay in the cache
+        part = slice(start, start + SLAB)
+        angles = qt[~prismatic, part]
+        inputs = np.concatenate([qt[prismatic, part], np.cos(angles), np.sin(angles),
+                                 qdt[moving, part], qddt[accelerating, part]])  # as recorded
+        tau[present, part] = program.run(inputs)
     return tau
 
 
