@@ -10,7 +10,7 @@ from dynsim.serial import dynamics
 @pytest.mark.parametrize("name", ["ur5", "stanford_arm", "panda"])
 def test_long_batches_agree_with_pinocchio(robot_by_name, name):
     robot = robot_by_name(name)
-    count = 2 * dynamics.CHUNK + 7  # three blocks, the last one padded
+    count = dynamics.SLAB + 2 * dynamics.CHUNK + 7  # two slabs; blocks, the last one padded
     rng = np.random.default_rng(5)
     q = robot.random_configurations(count, seed=4)
     qd, qdd = rng.normal(size=q.shape), rng.normal(size=q.shape)
@@ -21,9 +21,11 @@ def test_long_batches_agree_with_pinocchio(robot_by_name, name):
                                  payload=payload)
     assert np.abs(hand - ref).max() < 1e-9 * np.abs(ref).max()
     # the same numbers sample by sample (the direct recursion) as in the batch
-    few = slice(dynamics.CHUNK - 3, dynamics.CHUNK + 3)  # across a block boundary
-    alone = robot.inverse_dynamics(q[few], qd[few], qdd[few], gravity=gravity, payload=payload)
-    np.testing.assert_allclose(hand[few], alone, rtol=0, atol=1e-12 * np.abs(ref).max())
+    for edge in (dynamics.CHUNK, dynamics.SLAB):  # across a block and a slab boundary
+        few = slice(edge - 3, edge + 3)
+        alone = robot.inverse_dynamics(q[few], qd[few], qdd[few], gravity=gravity,
+                                       payload=payload)
+        np.testing.assert_allclose(hand[few], alone, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
 def test_joints_at_rest_and_patterns_of_motion(robot_by_name):
