@@ -301,3 +301,6 @@ def test_a_task_is_sampled_once_and_its_path_cannot_be_changed():
     np.testing.assert_array_equal(slow.t, 2.0 * path.t)
     with pytest.raises(ValueError):
         path.poses[0, 0, 3] = 1.0
+    arrays = {name: value for name, value in vars(path).items() if isinstance(value, np.ndarray)}
+    assert {"t", "waypoint_ids", "poses", "segment_times"} <= set(arrays)
+    assert [name for name, value in arrays.items() if value.flags.writeable] == []

@@ -196,3 +196,20 @@ def test_a_scene_without_pairs_checks_nothing():
     assert (result.pairs, result.evaluations, result.samples) == (0, 0, 5)
     assert result.collision_free and result.min_clearance_m is None and result.closest is None
     assert result.geometry == "no bodies"
+
+
+def test_equally_deep_samples_report_the_first_whichever_rounding_made_deeper():
+    """coal's distance at a configuration varies in its last digits with what it computed
+    before: of two samples equally deep but for an ulp (a path that repeats itself), the
+    contact, its stretch and the closest pair are the first; 1 nm deeper wins."""
+    robot = SimpleNamespace(name="arm", pinocchio=SimpleNamespace(to_pin_q=lambda x: x))
+    motion = SimpleNamespace(t=0.5 * np.arange(7), q=np.arange(7.0)[:, None], task="made-up")
+    for later in (np.nextafter(-0.05, -1.0), -0.05, np.nextafter(-0.05, 0.0)):
+        known = [{0: 0.1, 1: -0.05, 2: 0.1, 4: 0.1, 5: later, 6: 0.1}]
+        result = collisions._result(robot, motion, BumpScene(), known, [])
+        (contact,) = result.contacts
+        assert (contact.time_s, contact.start_s, contact.stretches) == (0.5, 0.5, 2)
+        assert result.closest == (("link_a", "link_b"), 0.5)
+    known = [{0: 0.1, 1: -0.05, 2: 0.1, 4: 0.1, 5: -0.05 - 1e-9, 6: 0.1}]
+    (contact,) = collisions._result(robot, motion, BumpScene(), known, []).contacts
+    assert contact.time_s == 2.5

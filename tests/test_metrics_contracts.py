@@ -4,6 +4,8 @@ the reasons it gives (margins, singularities, non-finite torques) with their mes
 from __future__ import annotations
 
 import dataclasses
+import gc
+import weakref
 from dataclasses import replace
 
 import numpy as np
@@ -456,3 +458,35 @@ def test_a_branch_dropped_for_a_collision_never_builds_its_motion(robot_by_name,
     np.testing.assert_array_equal(nearest.q, checked[0].q)
     np.testing.assert_array_equal(nearest.qd, checked[0].qd)  # the rates checked: the Motion's
     assert not check(robot, nearest, task).collision_free
+
+
+def test_a_base_changed_in_place_is_a_new_base(robot_by_name):
+    """The caller's base array moved in place between two plans: the second is planned and
+    checked at the new pose, as with a fresh array (the plans keep their own copy)."""
+    robot, task = robot_by_name("ur5"), dynsim.load_task("default")
+    base = np.array(task.base_for("ur5"))
+    first = metrics.planned_motion(robot, task, base=base)
+    base[2, 3] += 0.05
+    moved = metrics.planned_motion(robot, task, base=base)
+    fresh = metrics.planned_motion(robot, task, base=base.copy())
+    np.testing.assert_array_equal(moved[0].base, base)
+    assert moved[1].min_clearance_m == fresh[1].min_clearance_m != first[1].min_clearance_m
+    np.testing.assert_array_equal(first[0].base[2, 3] + 0.05, base[2, 3])  # its own, unchanged
+
+
+def test_the_branches_checked_are_not_kept(robot_by_name, monkeypatch):
+    """A branch holds its kinematics (frames, Jacobians, J⁻¹): once the motion is planned,
+    none is kept alive by the collision checks (the Motion's check is kept instead)."""
+    refs = []
+    check = metrics.check_motion
+
+    def spy(robot, motion, task, **options):
+        refs.append(weakref.ref(motion))
+        return check(robot, motion, task, **options)
+
+    monkeypatch.setattr(metrics, "check_motion", spy)
+    robot, task = robot_by_name("ur5"), dynsim.load_task("default")
+    motion, found = metrics.planned_motion(robot, task)
+    gc.collect()
+    assert len(refs) == 2 and [ref() for ref in refs] == [None, None]
+    assert check(robot, motion, task) is found

@@ -172,3 +172,11 @@ def test_is_rigid_is_its_definition_entry_by_entry():
     np.testing.assert_array_equal(got, expect)
     assert spatial.is_rigid(tf[5, 0]) and not spatial.is_rigid(tf[1, 0])
     assert spatial.is_rigid(tf[0] * [1, 1, 1, 1], atol=1e-7).all()
+
+
+def test_log3_refuses_what_is_not_a_rotation_matrix_shape():
+    from dynsim.errors import ShapeError
+
+    with pytest.raises(ShapeError, match=r"^log3: rotations must have shape \(\.\.\., 3, 3\), "
+                                         r"got \(2, 4, 4\)$"):
+        spatial.log3(np.broadcast_to(np.eye(4), (2, 4, 4)))

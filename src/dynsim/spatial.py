@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dynsim._jit import compiled
+from dynsim.errors import ShapeError
 
 Array = NDArray[np.float64]
 
@@ -263,6 +264,8 @@ def log3(rot: ArrayLike) -> Array:
     Exact for angles in [0, π); at π the axis is recovered from the symmetric part.
     """
     r = np.asarray(rot, dtype=float)
+    if r.shape[-2:] != (3, 3):
+        raise ShapeError(f"log3: rotations must have shape (..., 3, 3), got {r.shape}")
     flat = np.ascontiguousarray(r.reshape(-1, 3, 3))
     out = np.empty((len(flat), 3))
     _log3_kernel(flat, out)

@@ -179,7 +179,9 @@ def check_motion(robot: Robot, motion: Motion | Branch, task: Task,
     scene = _SCENES.lookup((robot, task, motion.base, motion.payload),
                            lambda: collision_scene(robot, motion, task))
     result = _sweep(robot, motion, scene, give_up_at_contact)
-    return None if result is None else _CHECKS.put((robot, motion, task), result)
+    if result is None or isinstance(motion, Branch):  # a branch's goes to its Motion
+        return result  # (:func:`remember`): a branch keeps its kinematics, the Motion not
+    return _CHECKS.put((robot, motion, task), result)
 
 
 def remember(robot: Robot, motion: Motion, task: Task, result: PathClearance) -> None:
@@ -317,6 +319,22 @@ def _exact_minimum(scene: CollisionScene, q_pin: np.ndarray, bound: np.ndarray,
         known[p][k] = scene.distance(p)
 
 
+#: Distances [m] that differ by less are the same (rounding: coal's result at a configuration
+#: depends in its last digits on what it computed before); the earliest of them is reported.
+DISTANCE_TIE = 1e-12
+
+
+def _first_least(items: list, key=lambda item: item):
+    """The earliest of the ``items`` whose distance is the least to :data:`DISTANCE_TIE`.
+
+    ``key(item)`` is (distance [m], time [s], ...): among the items within DISTANCE_TIE of
+    the least distance, the one of the least (time, ...).
+    """
+    least = min(key(item)[0] for item in items)
+    return min((item for item in items if key(item)[0] <= least + DISTANCE_TIE),
+               key=lambda item: key(item)[1:])
+
+
 def _result(robot: Robot, motion: Motion | Branch, scene: CollisionScene, known: list[dict],
             extra: list[tuple[int, float, float]]) -> PathClearance:
     t = motion.t
@@ -324,22 +342,23 @@ def _result(robot: Robot, motion: Motion | Branch, scene: CollisionScene, known:
     for p, values in enumerate(known):
         ks = np.array(sorted(k for k, d in values.items() if d <= 0), dtype=int)
         runs = np.split(ks, np.flatnonzero(np.diff(ks) > 1) + 1) if len(ks) else []
-        stretches = [(float(t[r[0]]), float(t[r[-1]]), min((values[k], float(t[k])) for k in r))
+        stretches = [(float(t[r[0]]), float(t[r[-1]]),
+                      _first_least([(values[k], float(t[k])) for k in r]))
                      for r in runs]  # (start, end, (deepest distance, its time))
         stretches += [(time, time, (d, time)) for q, time, d in extra if q == p]
         if not stretches:
             continue
-        start, end, (d, when) = min(stretches, key=lambda s: s[2])
+        start, end, (d, when) = _first_least(stretches, key=lambda s: s[2])
         pair = scene.pairs[p]
         q = np.array([np.interp(when, t, motion.q[:, j]) for j in range(motion.q.shape[1])])
         scene.place(robot.pinocchio.to_pin_q(q))
         point = tuple(float(x) for x in scene.witness(p).mean(axis=0))
         contacts.append(Contact(pair.names, pair.kind, when, start, end, max(0.0, -d),
                                 len(stretches), point))
-    contacts.sort(key=lambda c: (-c.penetration_m, c.time_s))
-    candidates = [(d, p, float(t[k])) for p, v in enumerate(known) for k, d in v.items()]
-    candidates += [(d, p, time) for p, time, d in extra]
-    clearance, p, when = min(candidates)
+    contacts.sort(key=lambda c: (-round(c.penetration_m / DISTANCE_TIE), c.time_s))
+    candidates = [(d, float(t[k]), p) for p, v in enumerate(known) for k, d in v.items()]
+    candidates += [(d, time, p) for p, time, d in extra]
+    clearance, when, p = _first_least(candidates)
     return PathClearance(robot.name, motion.task, tuple(contacts), float(clearance),
                          (scene.pairs[p].names, when), len(scene.pairs),
                          sum(len(v) for v in known), len(t), scene.description)

@@ -97,8 +97,9 @@ class CartesianPath:
 
     def __post_init__(self) -> None:
         n = len(self.t)
-        shapes = {"poses": (n, 4, 4), "twist": (n, 6), "accel": (n, 6), "r": (n,),
+        shapes = {"t": (n,), "poses": (n, 4, 4), "twist": (n, 6), "accel": (n, 6), "r": (n,),
                   "rd": (n,), "rdd": (n,), "segment": (n,), "at_rest": (n,), "output": (n,),
+                  "waypoint_ids": (len(self.waypoint_ids),),
                   "waypoint_times": (len(self.waypoint_ids),),
                   "segment_times": (len(self.drives), 2)}
         for name, shape in shapes.items():

@@ -159,7 +159,8 @@ def branches(robot: Robot, task: Task, base: np.ndarray | None = None,
     Raises:
         UnreachableError: (on the first ``next``) no branch carries through.
     """
-    base = task.base_for(robot.name) if base is None else np.asarray(base, float)
+    base = np.array(task.base_for(robot.name) if base is None else base, float)
+    base.setflags(write=False)  # the motions' own, read-only: the caller may change theirs
     path = cartesian_path(task).in_frame(base)
     if robot.dof > 6:  # the self-motion must be the integral of the rates: integrate them
         joint_paths = redundant_branches(robot, path, seed)
