@@ -37,35 +37,13 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-from _timing import best_of
+from _timing import best_cpu, rnea_loop, rnea_unit
 
 import dynsim
 from dynsim.catalog import catalog
 from dynsim.evaluation.compare import compare
 from dynsim.evaluation.metrics import evaluate
 from dynsim.evaluation.report import write_report
-
-
-def best_cpu(fn, repeat: int) -> float:
-    """Smallest CPU time [s] of this process over ``repeat`` calls of ``fn``."""
-    return best_of(fn, repeat, time.process_time)
-
-
-def rnea_loop(robot, samples: int, seed: int = 0):
-    """A function running ``pin.rnea`` over ``samples`` random states, and the states."""
-    rng = np.random.default_rng(seed)
-    q = robot.random_configurations(samples, seed=seed + 1)
-    qd, qdd = rng.normal(size=q.shape), rng.normal(size=q.shape)
-    arm = robot.pinocchio
-    model = arm.model_for((0.0, 0.0, -9.81))
-    data = model.createData()
-    qp, vp, ap = arm.to_pin_q(q), arm.to_pin_v(qd), arm.to_pin_v(qdd)
-
-    def loop():
-        for a, b, c in zip(qp, vp, ap, strict=True):
-            pin.rnea(model, data, a, b, c)
-
-    return loop, (q, qd, qdd)
 
 
 def placements(base: np.ndarray):
@@ -91,11 +69,8 @@ def main() -> None:
     parser.add_argument("--no-cli", action="store_true", help="skip the `dynsim compare` run")
     args = parser.parse_args()
     ur5 = dynsim.load_robot("ur5")
-    loop, (q, qd, qdd) = rnea_loop(ur5, 10_000)
-    start = best_cpu(loop, args.repeat)
-
-    def unit() -> float:
-        return best_cpu(loop, args.repeat)
+    unit = rnea_unit(args.repeat)
+    start = unit()
 
     print(f"pinocchio {pin.__version__}, numpy {np.__version__}, {os.cpu_count()} cores, "
           f"load average {os.getloadavg()[0]:.1f}; best of {args.repeat}")

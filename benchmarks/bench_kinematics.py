@@ -25,7 +25,7 @@ import sys
 import tempfile
 
 import numpy as np
-from bench_evaluation import best_cpu, rnea_loop
+from _timing import best_cpu, rnea_unit
 
 import dynsim
 from dynsim.errors import UnreachableError
@@ -69,14 +69,14 @@ def main() -> None:
     parser.add_argument("--compile", action="store_true", help="time numba's first call")
     args = parser.parse_args()
     ur5 = dynsim.load_robot("ur5")
-    unit = best_cpu(rnea_loop(ur5, 10_000)[0], args.repeat)
-    print(f"unit: loop of 10,000 pin.rnea calls (UR5) = {unit * 1e3:.2f} ms; "
-          f"best of {args.repeat}\n")
+    unit = rnea_unit(args.repeat)
+    print(f"unit: loop of 10,000 pin.rnea calls (UR5) = {unit() * 1e3:.2f} ms now, measured "
+          f"again beside each line; best of {args.repeat}\n")
 
     def line(label: str, fn) -> None:
         fn()  # warm up (numba's cache, the lazy properties)
         seconds = best_cpu(fn, args.repeat)
-        print(f"{label:58s} {seconds * 1e3:8.3f} ms {seconds / unit:8.4f} units")
+        print(f"{label:58s} {seconds * 1e3:8.3f} ms {seconds / unit():8.4f} units")
 
     task = dynsim.load_task("default")
 

@@ -18,30 +18,13 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import pinocchio as pin
-from _timing import best_of, task_arguments
+from _timing import best_of, rnea_unit, task_arguments
 
 from dynsim import load_robot, load_task
 from dynsim.catalog import catalog
 from dynsim.evaluation import _topp
 from dynsim.evaluation.metrics import evaluate
 from dynsim.evaluation.time_optimal import time_optimal
-
-
-def rnea_unit() -> float:
-    """Seconds for 10,000 ``pin.rnea`` calls on the UR5 (random states), best of 5."""
-    arm = load_robot("ur5").pinocchio
-    model = arm.model_for((0.0, 0.0, -9.81))
-    data = model.createData()
-    rng = np.random.default_rng(0)
-    q = arm.to_pin_q(rng.uniform(-np.pi, np.pi, (10_000, 6)))
-    v, a = arm.to_pin_v(rng.normal(size=(10_000, 6))), arm.to_pin_v(rng.normal(size=(10_000, 6)))
-
-    def loop():
-        for x, y, z in zip(q, v, a, strict=True):
-            pin.rnea(model, data, x, y, z)
-
-    return best_of(loop, 5)
 
 
 def segment_problems(robot, motion) -> list[tuple]:
@@ -71,7 +54,7 @@ def main() -> None:
         import toppra  # noqa: F401
     except ImportError:
         toppra = None
-    unit = rnea_unit()
+    unit = rnea_unit()()
     print(f"task {task.name!r}, best of {args.repeat}; unit = 10,000 pin.rnea calls = "
           f"{unit * 1e3:.1f} ms; numba and the compiled passes loaded in "
           f"{t_import * 1e3:.0f} ms (once per process)")
