@@ -207,7 +207,8 @@ class Branch:
         self._state = setting.robot.state(q)
         self._rates = _first_rates(self._state, q, setting.dx, rest=q[0])
         self._rest = path.at_rest[:, None]
-        self.qd = np.where(self._rest, 0.0, self._rates.qd) * path.rd[:, None]
+        self._dq_dr = np.where(self._rest, 0.0, self._rates.qd)  # q′ = dq/dr, zero at rest
+        self.qd = self._dq_dr * path.rd[:, None]
         self._motion: Motion | None = None
 
     def motion(self) -> Motion:
@@ -227,7 +228,7 @@ class Branch:
         # flange path's dX/dr and d²X/dr² (for a redundant arm with the null-space pull
         # toward the start per unit of r, the law the joint path is integrated with, so q′
         # and q″ are exact derivatives of the planned q(r))
-        dq_dr = np.where(self._rest, 0.0, self._rates.qd)
+        dq_dr = self._dq_dr
         d2q_dr2 = np.where(self._rest, 0.0, _second_rates(state, self._rates, setting.dx,
                                                           setting.d2x))
         qdd = dq_dr * path.rdd[:, None] + d2q_dr2 * (path.rd**2)[:, None]
