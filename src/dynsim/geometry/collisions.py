@@ -179,8 +179,8 @@ def check_motion(robot: Robot, motion: Motion | Branch, task: Task,
     scene = _SCENES.lookup((robot, task, motion.base, motion.payload),
                            lambda: collision_scene(robot, motion, task))
     result = _sweep(robot, motion, scene, give_up_at_contact)
-    if result is None or isinstance(motion, Branch):  # a branch's goes to its Motion
-        return result  # (:func:`remember`): a branch keeps its kinematics, the Motion not
+    if result is None or isinstance(motion, Branch):  # not kept: a branch holds its
+        return result  # kinematics; planned_motion gives the result to its Motion (remember)
     return _CHECKS.put((robot, motion, task), result)
 
 
@@ -239,11 +239,7 @@ def _sweep(robot: Robot, motion: Motion | Branch, scene: CollisionScene,
             unchecked[p] = d > 0 and reach <= k
             if k < last:
                 nxt = k + 1 if d <= 0 or reach <= k else min(reach, last)
-                due = schedule.get(nxt)
-                if due is None:
-                    schedule[nxt] = [p]
-                else:
-                    due.append(p)
+                schedule.setdefault(nxt, []).append(p)
     extra = _refine(robot, motion, scene, doubtful, step)
     _exact_minimum(scene, q_pin, bound, known)
     return _result(robot, motion, scene, known, extra)
