@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 import dynsim
-from dynsim.evaluation.cycle_time import max_speed_scale, peak_ratios, torque_parts
+from dynsim.evaluation.cycle_time import (
+    PEAK_TIE,
+    max_speed_scale,
+    peak_ratios,
+    torque_parts,
+)
 from dynsim.evaluation.metrics import evaluate
 from dynsim.serial.robot import Robot
 
@@ -333,7 +338,10 @@ def test_row_energy_rms_and_reasons_of_an_evaluation(robot_by_name, task):
     # the peak: at least the largest sample, refined between samples
     assert speed.max() <= reason.value == pytest.approx(speed.max(), rel=1e-4)
     assert reason.value > 1.0
-    assert reason.time_s == pytest.approx(slow.motion.t[np.argmax(speed)])
+    # at the first sample of the peak (a path that repeats itself reaches it twice, equal
+    # but for rounding: PEAK_TIE)
+    first = np.argmax(speed >= speed.max() * (1 - PEAK_TIE))
+    assert reason.time_s == pytest.approx(slow.motion.t[first])
     assert reason.message == (f"{reason.joint} needs {reason.value:.1%} of its speed limit at "
                               f"t = {reason.time_s:.2f} s")
     assert slow.to_dict()["reasons"][0] == reason.to_dict()
