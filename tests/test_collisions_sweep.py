@@ -153,6 +153,7 @@ def test_a_contact_between_two_clear_samples_is_found_by_bisection():
     1 (the bound allows 0.2 m of change, more than 0.05 + 0.05), so it is bisected and the
     dip at q = 0.5 (t = 0.5 s) found; the later intervals (0.01 m each) are certified."""
     result = bump_sweep([0.0, 1.0, 1.05, 1.1])
+    assert (result.robot, result.task) == ("arm", "made-up")
     (contact,) = result.contacts
     assert not result.collision_free and contact.time_s == 0.5
     assert contact.bodies == ("link_a", "link_b") and contact.penetration_m == 0.0

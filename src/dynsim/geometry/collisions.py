@@ -231,7 +231,7 @@ def _sweep(robot: Robot, motion: Motion | Branch, scene: CollisionScene,
                 return None
             seen = known[p]
             seen[k] = d
-            if unchecked[p] and d > 0 and 0 < seen[k - 1] and seen[k - 1] + d <= step[k - 1, p]:
+            if unchecked[p] and d > 0 and seen[k - 1] + d <= step[k - 1, p]:  # (seen[k−1] > 0)
                 doubtful.append((p, k - 1))
             # the last sample the bound keeps clear, starting d apart at k
             row = rows[p]
