@@ -106,7 +106,7 @@ def test_near_singular_stretches():
     found = m.near_singular(0.01)
     assert [round(x, 3) for x, _ in found] == [0.3, 0.7]
     assert found[0][1] == 0.002
-    assert m.near_singular(0.009) == [(0.3, 0.002)]  # at the threshold: not below it
+    assert m.near_singular(0.009) == [(t[3], 0.002)]  # at the threshold: not below it
 
 
 def test_knot_spacing_does_not_change_a_six_axis_solution(robot_by_name, ur5_motion, smooth_task):
